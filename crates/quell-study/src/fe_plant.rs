@@ -7,7 +7,19 @@
 //!   It starts at rest in the static equilibrium under the amplifier bias on every driven patch
 //!   (actuators and exciter), holds `Drive::extra_volts = bias + input` over each sample and
 //!   outputs the deviations from that equilibrium. Slow (one implicit step per sample): the
-//!   study uses it to confirm the tuned controller.
+//!   study uses it to confirm the tuned controller. Its damping is the model's own (Rayleigh
+//!   as Kelvin–Voigt strain-rate damping, hinge dampers) or, with
+//!   [`FullFePlant::with_modal_damping`], a classical modal damping force added to an
+//!   undamped model ([`ModalDampingForce`]).
+//!
+//! Why modal and not a constant Rayleigh matrix αM + βK: with absolute nodal coordinates a
+//! bending vibration moves the slope vectors in-plane at second order in the amplitude
+//! (r_x = (cos θ, 0, sin θ) gives e_x·ṙ_x = −θθ̇), which a constant K reads as membrane strain
+//! rate and damps with the membrane stiffness, (L/h)² ≈ 4·10⁵ times the bending stiffness: on
+//! the single board at millimetre amplitudes this removed a third of the first mode's response
+//! within three cycles, where the objective Kelvin–Voigt form and the linear reduced model
+//! agree to 0.3 %. A modal force acts through Mφᵢ, which such second-order in-plane motion
+//! barely excites.
 //!
 //! Both follow the channel layout of [`crate::plant`]: inputs `[actuator patches…, the one
 //! disturbance patch]` [V] in scenario order, outputs `[laser probe, sensor patches…]`. The
@@ -19,9 +31,10 @@
 
 use quell_control::ControlError;
 use quell_dynamics::integrator::StepNewtonConfig;
+use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
     Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, MatrixWeights,
-    SparseMatrix, StaticSystem, solve_static,
+    MechanicalSystem, SparseMatrix, StaticSystem, solve_static,
 };
 use quell_fem::Model;
 use quell_fem::model::Drive;
@@ -154,6 +167,8 @@ pub struct FullFePlant<'a> {
     volts: Vec<f64>,
     probe: usize,
     axis: [f64; 3],
+    /// A modal damping force added to the model's forces, if any.
+    damping: Option<ModalDampingForce>,
     integrator: GeneralizedAlpha,
     equilibrium: DynamicState,
     state: DynamicState,
@@ -165,8 +180,27 @@ pub struct FullFePlant<'a> {
 }
 
 impl<'a> FullFePlant<'a> {
-    /// The plant at rest in the biased equilibrium of `built`.
+    /// The plant at rest in the biased equilibrium of `built`, with the model's own damping.
     pub fn new(built: &'a BuiltModel, config: &FullPlantConfig) -> Result<Self, FePlantError> {
+        Self::build(built, None, config)
+    }
+
+    /// As [`new`](Self::new) with the modal damping force `damping` added to the forces of
+    /// `built`, which should then carry no Rayleigh damping itself.
+    pub fn with_modal_damping(
+        built: &'a BuiltModel,
+        damping: ModalDampingForce,
+        config: &FullPlantConfig,
+    ) -> Result<Self, FePlantError> {
+        assert_eq!(damping.dof(), built.model.free_dof(), "damping vectors' length");
+        Self::build(built, Some(damping), config)
+    }
+
+    fn build(
+        built: &'a BuiltModel,
+        damping: Option<ModalDampingForce>,
+        config: &FullPlantConfig,
+    ) -> Result<Self, FePlantError> {
         let model = &built.model;
         let t =
             ConfigError::positive("plant.sample_time_s", config.sample_time_s).map_err(PlantError::from)?;
@@ -199,12 +233,15 @@ impl<'a> FullFePlant<'a> {
         }
         bias_volts[exciter.channel] = config.exciter_bias_v;
         let q0 = biased_equilibrium(model, &bias_volts, config.bias_load_steps)?;
-        let drive = Drive {
-            model,
-            extra_volts: bias_volts.clone(),
-            load_gain: 0.0,
+        let system = Damped {
+            drive: Drive {
+                model,
+                extra_volts: bias_volts.clone(),
+                load_gain: 0.0,
+            },
+            damping: damping.as_ref(),
         };
-        let equilibrium = DynamicState::consistent(&drive, &q0, &vec![0.0; q0.len()], 0.0)?;
+        let equilibrium = DynamicState::consistent(&system, &q0, &vec![0.0; q0.len()], 0.0)?;
         let integrator = GeneralizedAlpha::new(IntegratorConfig {
             rho_inf: config.rho_inf,
             step_s: t,
@@ -228,6 +265,7 @@ impl<'a> FullFePlant<'a> {
             bias_volts,
             probe,
             axis: model.mesh().panels[panel].normal(),
+            damping,
             integrator,
             state: equilibrium.clone(),
             equilibrium,
@@ -321,6 +359,83 @@ impl StaticSystem for Biased<'_> {
     }
 }
 
+/// Classical viscous damping of chosen modes: f_d = Σᵢ cᵢ (Mφᵢ)(Mφᵢ)ᵀ v with cᵢ = 2ζᵢωᵢ for
+/// mass-normalised modes φᵢ, so that mode i alone gets the damping ratio ζᵢ and the other
+/// modes none. It is left out of the integrator's iteration matrix: its term (γ'/β')·C is
+/// about 10⁻⁶ of the stiffness term K/β' at the DAQ step for every mode it damps (for mode i
+/// the ratio is 2ζᵢγh/ωᵢ), so Newton's rate is unchanged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalDampingForce {
+    /// Mφᵢ of each damped mode.
+    vectors: Vec<Vec<f64>>,
+    /// cᵢ = 2ζᵢωᵢ [1/s].
+    rates: Vec<f64>,
+}
+
+impl ModalDampingForce {
+    /// Damping ratio `zeta[i]` on the mode with mass-normalised shape `shapes[i]` and angular
+    /// frequency `omega_rad_s[i]` [rad/s] of a system with mass matrix `mass`.
+    pub fn new(mass: &SparseMatrix, shapes: &[&[f64]], omega_rad_s: &[f64], zeta: &[f64]) -> Self {
+        assert!(
+            shapes.len() == omega_rad_s.len() && shapes.len() == zeta.len(),
+            "one frequency and damping ratio per mode"
+        );
+        Self {
+            vectors: shapes.iter().map(|phi| mul(mass, phi)).collect(),
+            rates: omega_rad_s.iter().zip(zeta).map(|(w, z)| 2.0 * z * w).collect(),
+        }
+    }
+
+    /// Length of the vectors (the system's coordinates).
+    pub fn dof(&self) -> usize {
+        self.vectors.first().map_or(0, Vec::len)
+    }
+
+    /// Adds f_d(v) to `out`.
+    pub fn add_force(&self, v: &[f64], out: &mut [f64]) {
+        for (u, &c) in self.vectors.iter().zip(&self.rates) {
+            let s = c * dot(u, v);
+            out.iter_mut().zip(u).for_each(|(o, ui)| *o += s * ui);
+        }
+    }
+}
+
+/// The driven model with an optional modal damping force.
+struct Damped<'d> {
+    drive: Drive<'d>,
+    damping: Option<&'d ModalDampingForce>,
+}
+
+impl Coordinates for Damped<'_> {
+    fn dof(&self) -> usize {
+        self.drive.dof()
+    }
+    fn constraint_count(&self) -> usize {
+        self.drive.constraint_count()
+    }
+    fn constraint_residual(&self, q: &[f64], out: &mut [f64]) {
+        self.drive.constraint_residual(q, out)
+    }
+    fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
+        self.drive.constraint_jacobian(q)
+    }
+}
+
+impl MechanicalSystem for Damped<'_> {
+    fn mass_matrix(&self) -> &SparseMatrix {
+        self.drive.mass_matrix()
+    }
+    fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
+        self.drive.force_residual(q, v, t, out);
+        if let Some(d) = self.damping {
+            d.add_force(v, out);
+        }
+    }
+    fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
+        self.drive.iteration_matrix(q, v, t, w)
+    }
+}
+
 /// A failed step as the plant reports it: a non-finite state names its quantity, anything else
 /// is the integrator's Newton iteration not converging.
 fn step_error(e: DynamicsError, time_s: f64) -> PlantError {
@@ -372,14 +487,17 @@ impl Plant for FullFePlant<'_> {
         for (&c, &u) in self.input_channels.iter().zip(inputs) {
             self.volts[c] = self.bias_volts[c] + u;
         }
-        let drive = Drive {
-            model: self.model,
-            extra_volts: self.volts.clone(),
-            load_gain: 0.0,
+        let system = Damped {
+            drive: Drive {
+                model: self.model,
+                extra_volts: self.volts.clone(),
+                load_gain: 0.0,
+            },
+            damping: self.damping.as_ref(),
         };
         let t_end = (self.steps + 1) as f64 * self.sample_time_s;
         self.integrator
-            .step_by(&drive, &mut self.state, self.sample_time_s)
+            .step_by(&system, &mut self.state, self.sample_time_s)
             .map_err(|e| step_error(e, t_end))?;
         self.steps += 1;
         for (k, (y, y0)) in self.absolute_outputs().iter().zip(&self.rest_outputs).enumerate() {

@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod build;
 pub mod fe_plant;
+pub mod job;
 pub mod placement;
 pub mod plant;
 pub mod protocol;

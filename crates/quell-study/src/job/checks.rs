@@ -1,0 +1,174 @@
+//! The study's targets, checked on its own numbers: the tuned PID's free-vibration settling at
+//! most 40 % of the uncontrolled one, the sine residual reduced by at least 60 %, no driven
+//! patch outside its rated window, the tuned PID no worse than the initial PID on the GA
+//! objective, and the reduced and full models agreeing on the tuned settling time within 10 %.
+//! A missed target gets a note with the numbers that explain it (control authority, window).
+
+use super::result::{Authority, Check, Confirmation, TestSummary};
+use crate::tuning::GaResult;
+
+/// Largest tuned/uncontrolled settling ratio [1].
+pub const SETTLING_RATIO_TARGET: f64 = 0.4;
+/// Smallest sine residual reduction [%].
+pub const SINE_REDUCTION_TARGET_PERCENT: f64 = 60.0;
+/// Largest reduced-versus-full settling difference [%].
+pub const MODEL_AGREEMENT_TARGET_PERCENT: f64 = 10.0;
+
+fn find<'a>(tests: &'a [TestSummary], index: usize, controller: &str) -> Option<&'a TestSummary> {
+    tests
+        .iter()
+        .find(|s| s.test_index == index && s.controller == controller)
+}
+
+/// The checks and the notes on missed ones.
+pub(crate) fn checks(
+    tests: &[TestSummary],
+    ga: &GaResult,
+    confirmation: Option<&Confirmation>,
+    authority: &Authority,
+) -> (Vec<Check>, Vec<String>) {
+    let mut checks = Vec::new();
+    let mut notes = Vec::new();
+    let indices: Vec<(usize, &'static str)> = {
+        let mut v: Vec<(usize, &'static str)> = tests.iter().map(|s| (s.test_index, s.test)).collect();
+        v.dedup();
+        v
+    };
+    for &(i, kind) in &indices {
+        let (Some(none), Some(tuned)) = (find(tests, i, "none"), find(tests, i, "tuned_pid")) else {
+            continue;
+        };
+        match kind {
+            "free" => checks.push(settling_check(i, none, tuned)),
+            "sine" => checks.push(sine_check(i, none, tuned)),
+            _ => {}
+        }
+        if let Some(c) = checks.last()
+            && !c.passed
+            && kind != "noise"
+        {
+            notes.push(limit_note(&c.name, tuned, authority));
+        }
+    }
+    let outside: Vec<String> = tests
+        .iter()
+        .filter(|s| !s.within_window)
+        .map(|s| format!("{} #{} / {}", s.test, s.test_index, s.controller))
+        .collect();
+    checks.push(Check {
+        name: "voltage window".into(),
+        target: "no sample drives a patch outside its rated window".into(),
+        value: Some(outside.len() as f64),
+        passed: outside.is_empty(),
+        detail: if outside.is_empty() {
+            "every run kept every driven patch inside its window (the amplifiers clamp and count \
+             clamped samples)"
+                .into()
+        } else {
+            format!("outside in: {}", outside.join(", "))
+        },
+    });
+    checks.push(Check {
+        name: "GA objective".into(),
+        target: "tuned PID ≤ initial PID on the GA objective".into(),
+        value: Some(ga.objective),
+        passed: ga.objective <= ga.initial_objective,
+        detail: format!(
+            "tuned {:.6} vs initial {:.6} ({:?})",
+            ga.objective, ga.initial_objective, ga.objective_kind
+        ),
+    });
+    if let Some(c) = confirmation {
+        let diff = c.settling_difference_percent;
+        checks.push(Check {
+            name: "reduced vs full model".into(),
+            target: format!(
+                "tuned-PID free-vibration settling times agree within {MODEL_AGREEMENT_TARGET_PERCENT} %"
+            ),
+            value: diff,
+            passed: diff.is_some_and(|d| d.abs() <= MODEL_AGREEMENT_TARGET_PERCENT),
+            detail: format!(
+                "reduced {}, full {}",
+                seconds(c.reduced_settling_time_s),
+                seconds(c.full_settling_time_s)
+            ),
+        });
+    }
+    (checks, notes)
+}
+
+fn seconds(t: Option<f64>) -> String {
+    t.map_or_else(|| "not settled".to_owned(), |t| format!("{t:.3} s"))
+}
+
+fn settling_check(i: usize, none: &TestSummary, tuned: &TestSummary) -> Check {
+    let record_after = none
+        .metrics
+        .settling
+        .as_ref()
+        .map_or(0.0, |s| s.record_after_release_s);
+    let (value, passed, detail) = match (none.settling_time_s, tuned.settling_time_s) {
+        (Some(tn), Some(tt)) => (
+            Some(tt / tn),
+            tt / tn <= SETTLING_RATIO_TARGET,
+            format!("tuned {tt:.3} s vs uncontrolled {tn:.3} s"),
+        ),
+        (None, Some(tt)) => (
+            Some(tt / record_after),
+            tt / record_after <= SETTLING_RATIO_TARGET,
+            format!(
+                "tuned {tt:.3} s; uncontrolled not settled within {record_after:.1} s (the ratio is \
+                 an upper bound)"
+            ),
+        ),
+        (_, None) => (
+            None,
+            false,
+            "the tuned PID did not settle within the record".to_owned(),
+        ),
+    };
+    Check {
+        name: format!("free test #{i} settling"),
+        target: format!(
+            "tuned-PID settling ≤ {:.0} % of uncontrolled",
+            100.0 * SETTLING_RATIO_TARGET
+        ),
+        value,
+        passed,
+        detail,
+    }
+}
+
+fn sine_check(i: usize, none: &TestSummary, tuned: &TestSummary) -> Check {
+    let reduction = tuned.reduction.map(|r| r.residual_envelope_reduction_percent);
+    Check {
+        name: format!("sine test #{i} residual"),
+        target: format!("residual amplitude reduced by ≥ {SINE_REDUCTION_TARGET_PERCENT:.0} %"),
+        value: reduction,
+        passed: reduction.is_some_and(|r| r >= SINE_REDUCTION_TARGET_PERCENT),
+        detail: format!(
+            "uncontrolled {:.3} mm, tuned {:.3} mm",
+            1e3 * none.residual_amplitude_m,
+            1e3 * tuned.residual_amplitude_m
+        ),
+    }
+}
+
+/// The numbers that bound what control can do in a missed test.
+fn limit_note(name: &str, tuned: &TestSummary, a: &Authority) -> String {
+    let samples = tuned.metrics.residual.window_s;
+    format!(
+        "{name} missed its target. Authority at f₁: the actuators move the laser point by \
+         {:.3e} m/V in total against {:.3e} m/V per exciter volt; with ±{:.0} V about the bias \
+         against the exciter's ±{:.0} V the ratio is {:.2} (above 1 the rated window can cancel \
+         the disturbance). The tuned PID peaked at {:.0} V with {} clamped samples (residual \
+         window {samples:.1} s); the model was not changed to reach the target.",
+        a.actuator_gain_m_per_v.iter().sum::<f64>(),
+        a.exciter_gain_m_per_v,
+        a.actuator_amplitude_v,
+        a.exciter_amplitude_v,
+        a.ratio,
+        tuned.peak_voltage_v,
+        tuned.clamped_samples,
+    )
+}

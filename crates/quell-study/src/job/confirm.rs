@@ -1,0 +1,122 @@
+//! The confirmation of the tuned PID on the full nonlinear model: the same free test on the
+//! reduced and on the full model (same rig, same controller), compared by their settling
+//! times. Unless fixed, the decay recorded is 1.5 × the tuned PID's settling time on the
+//! reduced model + 1 s (measured first over a long decay), which keeps the slow full-model run
+//! as short as the comparison allows.
+
+use std::time::Instant;
+
+use quell_control::controller::{Pid, PidConfig};
+
+use super::JobError;
+use super::plants::RigModel;
+use super::progress::{Observed, ProgressFn};
+use super::result::Confirmation;
+use crate::fe_plant::{FullFePlant, FullPlantConfig, ReducedFePlant};
+use crate::protocol::{MetricsConfig, TestKind, evaluate, run_test};
+use crate::rig::{Rig, RigError};
+use crate::scenario::PlantSettings;
+
+/// Settings of one confirmation.
+pub(crate) struct ConfirmSettings<'a> {
+    /// Excitation cycles.
+    pub excite_cycles: usize,
+    /// Decay [s], if fixed.
+    pub decay_s: Option<f64>,
+    /// Exciter frequency [Hz].
+    pub frequency_hz: f64,
+    /// Uncontrolled settling estimate [s] (the long decay of the sizing run).
+    pub settling_estimate_s: f64,
+    /// Laser probe.
+    pub laser_probe: &'a str,
+    /// `[plant]`.
+    pub plant: &'a PlantSettings,
+}
+
+/// Runs the confirmation of `tuned` on `rig` (reduced) and on the full model of `model`.
+pub(crate) fn confirm(
+    rig: &Rig<ReducedFePlant>,
+    model: &RigModel,
+    tuned: &PidConfig,
+    s: &ConfirmSettings<'_>,
+    progress: ProgressFn<'_>,
+) -> Result<Confirmation, JobError> {
+    let release_s = s.excite_cycles as f64 / s.frequency_hz;
+    let metrics = MetricsConfig::default();
+    let decay_s = match s.decay_s {
+        Some(d) => d,
+        None => {
+            let long = TestKind::Free {
+                excite_cycles: s.excite_cycles,
+                record_s: release_s + s.settling_estimate_s,
+            };
+            let record = run_test(&mut rig.clone(), &long, Some(&mut pid(tuned)?))?;
+            let settled = evaluate(&record, &metrics)?.settling.and_then(|m| m.time_s);
+            settled.map_or(0.5 * s.settling_estimate_s, |t| 1.5 * t + 1.0)
+        }
+    };
+    let test = TestKind::Free {
+        excite_cycles: s.excite_cycles,
+        record_s: release_s + decay_s,
+    };
+    let fs = rig.sample_rate_hz();
+    test.validate(fs, s.frequency_hz)?;
+    let reduced_record = run_test(&mut rig.clone(), &test, Some(&mut pid(tuned)?))?;
+    let a = &rig.config().amplifier;
+    let e = &rig.config().exciter.amplifier;
+    let full_config = FullPlantConfig {
+        laser_probe: s.laser_probe.to_owned(),
+        sample_time_s: rig.sample_time_s(),
+        substep_s: s.plant.substep_s,
+        rho_inf: s.plant.rho_inf,
+        actuator_bias_v: a.bias_v,
+        exciter_bias_v: e.bias_v,
+        ..FullPlantConfig::default()
+    };
+    let full = match &model.damping {
+        Some(d) => FullFePlant::with_modal_damping(&model.built, d.clone(), &full_config)?,
+        None => FullFePlant::new(&model.built, &full_config)?,
+    };
+    let total = test.samples(fs) as u64;
+    let observed = Observed {
+        plant: full,
+        progress,
+        total,
+        every: 100,
+        count: 0,
+    };
+    let mut full_rig = Rig::new(observed, rig.config().clone())?;
+    let started = Instant::now();
+    let full_record = run_test(&mut full_rig, &test, Some(&mut pid(tuned)?))?;
+    let wall = started.elapsed().as_secs_f64();
+    let (reduced, full) = (
+        evaluate(&reduced_record, &metrics)?,
+        evaluate(&full_record, &metrics)?,
+    );
+    let (tr, tf) = (
+        reduced.settling.as_ref().and_then(|m| m.time_s),
+        full.settling.as_ref().and_then(|m| m.time_s),
+    );
+    let max_abs = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, |m, x| m.max(x.abs()));
+    Ok(Confirmation {
+        test,
+        reduced_settling_time_s: tr,
+        full_settling_time_s: tf,
+        settling_difference_percent: tr.zip(tf).map(|(r, f)| 100.0 * (f - r) / r),
+        reduced,
+        full,
+        max_displacement_difference_m: max_abs(
+            &mut reduced_record
+                .displacement_m
+                .iter()
+                .zip(&full_record.displacement_m)
+                .map(|(a, b)| a - b),
+        ),
+        peak_displacement_m: max_abs(&mut full_record.displacement_m.iter().copied()),
+        full_model_wall_s: wall,
+    })
+}
+
+fn pid(config: &PidConfig) -> Result<Pid, JobError> {
+    Ok(Pid::new(config).map_err(RigError::from)?)
+}

@@ -1,0 +1,283 @@
+//! The main job, the paper's whole study (sections 3.1–3.4) as one function,
+//! [`run_study`], following the data flow of the architecture:
+//!
+//! scenario → model → modes (+ the first mode's strain-energy map) → the rig's model (the
+//! structure at the amplifier bias) and its reduced form on the rig → the MFC sensor's
+//! calibration → a simulated free decay through the rig's sensor, identified (ζ, f, H(s)) →
+//! the initial PID on H(s) → the GA on the reduced model → the free / sine / noise tests with
+//! no control, the initial PID, the tuned PID and the scenario's extra laws (reduced model) →
+//! the tuned PID confirmed on the full nonlinear model in a free test → metrics, reductions,
+//! spectra and the study's checks.
+//!
+//! Plain data out ([`StudyResult`]); progress as events ([`Progress`]); nothing printed or
+//! written here.
+
+mod checks;
+mod confirm;
+mod error;
+mod paper;
+mod plants;
+mod progress;
+mod result;
+mod runs;
+mod settings;
+mod shapes;
+
+pub use checks::{MODEL_AGREEMENT_TARGET_PERCENT, SETTLING_RATIO_TARGET, SINE_REDUCTION_TARGET_PERCENT};
+pub use error::JobError;
+pub use paper::{measured_damping_ratio, with_damping_ratio};
+pub use plants::{DAMPED_MODES, MAX_DAMPING_RATE_PER_STEP};
+pub use progress::{Progress, ProgressFn, Stage};
+pub use result::{
+    Authority, Check, Confirmation, Controllers, Gains, ModeShape, NamedController, PanelGrid, PatchOutline,
+    RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
+};
+pub use settings::JobConfig;
+
+use std::time::Instant;
+
+use quell_control::controller::PidConfig;
+use quell_fem::piezo::Role;
+
+use crate::analysis::{ModeSummary, solve_modes};
+use crate::build::build_model;
+use crate::fe_plant::ReducedFePlant;
+use crate::placement::density_map;
+use crate::plant::Plant;
+use crate::protocol::SETTLING_DEFINITION;
+use crate::rig::{ControllerSpec, Feedback, Rig, calibrate_sensor};
+use crate::scenario::Scenario;
+use crate::tuning::{InitialPid, initial_pid, tune_pid_ga};
+use plants::RigModel;
+use settings::Settings;
+
+/// Mode shapes drawn in the report.
+const SHAPES_SHOWN: usize = 4;
+
+/// Runs the study of `scenario` with the caller's overrides (see the module documentation).
+pub fn run_study(
+    scenario: &Scenario,
+    config: &JobConfig,
+    progress: ProgressFn<'_>,
+) -> Result<StudyResult, JobError> {
+    let started = Instant::now();
+    let mut timing = Timing::default();
+    let step = |stage, done, total| progress(Progress { stage, done, total });
+    step(Stage::Model, 0, 3);
+    let built = build_model(scenario)?;
+    let q_ref = built.model.reference_coordinates();
+    let modes = solve_modes(&built.model, &q_ref, scenario.analysis.modes, 0.0)?;
+    step(Stage::Model, 1, 3);
+    let study = &scenario.study;
+    let (model, mut notes) = plants::rig_model(
+        scenario,
+        study.rig.amplifier.bias_v,
+        study.rig.exciter_amplifier.bias_v,
+        study.plant.modes,
+        study.plant.static_correction,
+        study.plant.substep_s.unwrap_or(study.rig.daq.sample_time_s()),
+    )?;
+    settings::check_patches(scenario, &model)?;
+    let settings = settings::resolve(scenario, config, &model)?;
+    let plant = ReducedFePlant::new(
+        &model.reduced,
+        &study.rig.laser_probe,
+        settings.rig.daq.sample_time_s(),
+        study.plant.substep_s,
+    )?;
+    let mut rig = Rig::new(plant, settings.rig.clone())?;
+    step(Stage::Model, 3, 3);
+    timing.model_s = started.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let calibration = calibrate(&mut rig, &settings)?;
+    step(Stage::Identification, 1, 3);
+    let initial = initial_pid(&rig, &settings.identification, &settings.initial)?;
+    step(Stage::Identification, 3, 3);
+    timing.identification_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let generations = settings.ga.generations as u64;
+    let on_generation = |done: usize, _: usize, _: f64| step(Stage::Tuning, done as u64, generations);
+    let ga = tune_pid_ga(
+        &rig,
+        &settings.tuning_test,
+        &initial.config,
+        initial.gains,
+        &settings.ga,
+        &on_generation,
+    )?;
+    let tuned = ga.pid_config(&initial.config);
+    timing.tuning_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let controllers = controller_list(&settings, &initial, &tuned);
+    let (tests, runs) = runs::run_matrix(&rig, &settings.tests, &controllers, progress)?;
+    timing.tests_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let confirmation = match settings.confirm {
+        Some((excite_cycles, decay_s)) => Some(confirm::confirm(
+            &rig,
+            &model,
+            &tuned,
+            &confirm::ConfirmSettings {
+                excite_cycles,
+                decay_s,
+                frequency_hz: settings.exciter_frequency_hz,
+                settling_estimate_s: settings.settling_estimate_s,
+                laser_probe: &study.rig.laser_probe,
+                plant: &study.plant,
+            },
+            progress,
+        )?),
+        None => None,
+    };
+    timing.confirmation_s = t.elapsed().as_secs_f64();
+
+    let authority = authority(&model, &settings, &study.rig.laser_probe)?;
+    let (checks, check_notes) = checks::checks(&tests, &ga, confirmation.as_ref(), &authority);
+    notes.extend(check_notes);
+    if scenario.damping.rayleigh_coefficients().is_none() {
+        notes.push(
+            "the scenario has no structural damping: the uncontrolled free decay does not settle".into(),
+        );
+    }
+    timing.total_s = started.elapsed().as_secs_f64();
+    Ok(StudyResult {
+        scenario: scenario.name.clone(),
+        modes_hz: modes.iter().map(|m| m.frequency_hz).collect(),
+        rig_model: rig_model_summary(&model, &settings, &study.rig.laser_probe),
+        rig: rig.config().clone(),
+        identified: initial.identified.clone(),
+        calibration,
+        controllers: Controllers {
+            initial_pid: gains(&initial.config),
+            initial_crossover_rad_s: initial.crossover_rad_s,
+            initial_phase_margin_deg: initial.phase_margin_deg,
+            tuned_pid: gains(&tuned),
+            extra: controllers[3..]
+                .iter()
+                .map(|(name, spec)| NamedController {
+                    name: name.clone(),
+                    spec: *spec,
+                })
+                .collect(),
+        },
+        tuning: TuningSummary {
+            test: settings.tuning_test,
+            ga,
+        },
+        confirmation,
+        tests,
+        checks,
+        authority,
+        notes,
+        settling_definition: SETTLING_DEFINITION.to_owned(),
+        timing,
+        mode_shapes: shapes::mode_shapes(&built.model, &modes, SHAPES_SHOWN),
+        strain_energy: strain_energy(&built.model, &modes),
+        patches: shapes::outlines(&built.patches),
+        runs,
+    })
+}
+
+/// Calibrates the first (or the feedback) sensor against the laser and switches the rig to
+/// MFC feedback if configured.
+fn calibrate(
+    rig: &mut Rig<ReducedFePlant>,
+    settings: &Settings,
+) -> Result<Option<crate::rig::Calibration>, JobError> {
+    if rig.plant().channels().sensors.is_empty() {
+        return Ok(None);
+    }
+    let sensor = settings.mfc_feedback.unwrap_or(0);
+    let calibration = calibrate_sensor(rig, sensor, &Default::default())?;
+    if settings.mfc_feedback.is_some() {
+        rig.set_feedback(Feedback::Mfc { sensor, calibration })?;
+    }
+    Ok(Some(calibration))
+}
+
+/// No control, the initial PID, the tuned PID, then the scenario's laws.
+fn controller_list(
+    settings: &Settings,
+    initial: &InitialPid,
+    tuned: &PidConfig,
+) -> Vec<(String, ControllerSpec)> {
+    let n = initial.filter_n_rad_s;
+    let pid = |c: &PidConfig| ControllerSpec::Pid {
+        kp: c.kp,
+        ki: c.ki,
+        kd: c.kd,
+        filter_n_rad_s: n,
+    };
+    let mut list = vec![
+        ("none".to_owned(), ControllerSpec::None),
+        ("initial_pid".to_owned(), pid(&initial.config)),
+        ("tuned_pid".to_owned(), pid(tuned)),
+    ];
+    list.extend(settings.extra.iter().map(|(name, law)| {
+        (
+            name.clone(),
+            settings::extra_spec(law, settings.exciter_frequency_hz, n),
+        )
+    }));
+    list
+}
+
+fn gains(c: &PidConfig) -> Gains {
+    let filter_n_rad_s = match c.derivative {
+        quell_control::controller::Derivative::Filtered { n_rad_s, .. } => n_rad_s,
+        _ => f64::INFINITY,
+    };
+    Gains {
+        kp: c.kp,
+        ki: c.ki,
+        kd: c.kd,
+        filter_n_rad_s,
+    }
+}
+
+fn rig_model_summary(model: &RigModel, settings: &Settings, laser_probe: &str) -> RigModelSummary {
+    RigModelSummary {
+        linearization: model.linearization.clone(),
+        frequencies_hz: model.reduced.frequencies_hz.clone(),
+        damping_ratios: model.reduced.damping_ratios.clone(),
+        settling_estimate_s: settings.settling_estimate_s,
+        actuators: model.patches(Role::Actuator).map(str::to_owned).collect(),
+        exciter: model
+            .patches(Role::Disturbance)
+            .next()
+            .unwrap_or_default()
+            .to_owned(),
+        sensors: model.patches(Role::Sensor).map(str::to_owned).collect(),
+        laser_probe: laser_probe.to_owned(),
+    }
+}
+
+fn authority(model: &RigModel, settings: &Settings, laser_probe: &str) -> Result<Authority, JobError> {
+    let (actuator_gain_m_per_v, exciter_gain_m_per_v) = model.gains_at_first_frequency(laser_probe)?;
+    let (lo, hi) = settings.rig.amplifier.deviation_window_v();
+    let actuator_amplitude_v = lo.abs().min(hi.abs());
+    let e = &settings.rig.exciter;
+    let (elo, ehi) = e.amplifier.deviation_window_v();
+    let exciter_amplitude_v =
+        (e.drive_v.abs() * e.amplifier.gain_v_per_v.abs()).min(elo.abs().max(ehi.abs()));
+    let ratio = actuator_gain_m_per_v.iter().sum::<f64>() * actuator_amplitude_v
+        / (exciter_gain_m_per_v * exciter_amplitude_v);
+    Ok(Authority {
+        actuator_gain_m_per_v,
+        exciter_gain_m_per_v,
+        actuator_amplitude_v,
+        exciter_amplitude_v,
+        ratio,
+    })
+}
+
+fn strain_energy(model: &quell_fem::Model, modes: &[ModeSummary]) -> Vec<crate::placement::PanelDensity> {
+    modes
+        .first()
+        .map(|m| density_map(model, &m.strain_energy_density_j_m2))
+        .unwrap_or_default()
+}

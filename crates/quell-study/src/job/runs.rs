@@ -1,0 +1,116 @@
+//! The test matrix: every test of the protocol with every controller, each on its own copy of
+//! the reduced rig (run in parallel, collected in order, so the result does not depend on the
+//! thread count), with its metrics, spectra and the reductions against no control.
+
+use rayon::prelude::*;
+
+use super::JobError;
+use super::progress::{Progress, ProgressFn, Stage};
+use super::result::{Run, TestSummary};
+use crate::fe_plant::ReducedFePlant;
+use crate::protocol::{MetricsConfig, TestKind, TestRecord, compare, evaluate, run_test, spectra};
+use crate::rig::{ControllerSpec, Rig, RigConfig};
+
+/// Every (test, controller) run: the summaries and the records, test-major.
+pub(crate) fn run_matrix(
+    rig: &Rig<ReducedFePlant>,
+    tests: &[TestKind],
+    controllers: &[(String, ControllerSpec)],
+    progress: ProgressFn<'_>,
+) -> Result<(Vec<TestSummary>, Vec<Run>), JobError> {
+    let jobs: Vec<(usize, usize)> = (0..tests.len())
+        .flat_map(|t| (0..controllers.len()).map(move |c| (t, c)))
+        .collect();
+    let total = jobs.len() as u64;
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let config = MetricsConfig::default();
+    let outcomes: Vec<Result<(TestSummary, Run), JobError>> = jobs
+        .par_iter()
+        .map(|&(t, c)| {
+            let (name, spec) = &controllers[c];
+            let mut rig = rig.clone();
+            let mut controller = spec.build(rig.sample_time_s())?;
+            let record = run_test(&mut rig, &tests[t], controller.as_deref_mut())?;
+            let summary = summarise(&record, t, name, rig.config(), &config)?;
+            let spectra = spectra(&record, &config)?;
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(Progress {
+                stage: Stage::Tests,
+                done: n,
+                total,
+            });
+            Ok((
+                summary,
+                Run {
+                    test_index: t,
+                    controller: name.clone(),
+                    record,
+                    spectra,
+                },
+            ))
+        })
+        .collect();
+    let (mut summaries, mut runs) = (Vec::new(), Vec::new());
+    for outcome in outcomes {
+        let (s, r) = outcome?;
+        summaries.push(s);
+        runs.push(r);
+    }
+    add_reductions(&mut summaries)?;
+    Ok((summaries, runs))
+}
+
+/// The summary of one run (reductions filled in later).
+pub(crate) fn summarise(
+    record: &TestRecord,
+    test_index: usize,
+    controller: &str,
+    rig: &RigConfig,
+    config: &MetricsConfig,
+) -> Result<TestSummary, JobError> {
+    let metrics = evaluate(record, config)?;
+    let (a, e) = (&rig.amplifier, &rig.exciter.amplifier);
+    let range = |series: &[f64], bias: f64| {
+        series
+            .iter()
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], &v| {
+                [lo.min(bias + v), hi.max(bias + v)]
+            })
+    };
+    let actuator = range(&record.control_v, a.bias_v);
+    let exciter = range(&record.exciter_v, e.bias_v);
+    let inside = |r: [f64; 2], lo: f64, hi: f64| r[0] >= lo && r[1] <= hi;
+    Ok(TestSummary {
+        test: record.test.name(),
+        test_index,
+        controller: controller.to_owned(),
+        settling_time_s: metrics.settling.as_ref().and_then(|s| s.time_s),
+        residual_amplitude_m: 1e-3 * metrics.residual.envelope_mean_mm,
+        residual_rms_amplitude_m: 1e-3 * metrics.residual.rms_sqrt2_mm,
+        peak_voltage_v: metrics.peak_control_v,
+        peak_power_w: metrics.peak_power_w,
+        actuator_voltage_range_v: actuator,
+        exciter_voltage_range_v: exciter,
+        within_window: inside(actuator, a.min_output_v, a.max_output_v)
+            && inside(exciter, e.min_output_v, e.max_output_v),
+        clamped_samples: metrics.clamped_samples,
+        metrics,
+        reduction: None,
+        kind: record.test,
+    })
+}
+
+/// Each controlled run against the uncontrolled run of the same test.
+fn add_reductions(summaries: &mut [TestSummary]) -> Result<(), JobError> {
+    let baselines: Vec<(usize, crate::protocol::TestMetrics)> = summaries
+        .iter()
+        .filter(|s| s.controller == "none")
+        .map(|s| (s.test_index, s.metrics.clone()))
+        .collect();
+    for s in summaries.iter_mut().filter(|s| s.controller != "none") {
+        if let Some((_, base)) = baselines.iter().find(|(t, _)| *t == s.test_index) {
+            s.reduction = Some(compare(base, &s.metrics)?);
+        }
+    }
+    Ok(())
+}

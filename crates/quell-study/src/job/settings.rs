@@ -1,0 +1,324 @@
+//! From the scenario's study tables (and the caller's [`JobConfig`] overrides) to the concrete
+//! settings of one run: the rig configuration with the model-dependent defaults filled in
+//! (first frequency, patch capacitances, polarity), the tests with their durations, the GA's
+//! free test and the initial-PID design. Every rejected value names its key as the scenario
+//! spells it (`tests[0].record_s`, `tuning.decay_s`).
+
+use std::f64::consts::TAU;
+
+use quell_fem::piezo::Role;
+use serde::Serialize;
+
+use super::JobError;
+use super::plants::RigModel;
+use crate::plant::ConfigError;
+use crate::protocol::TestKind;
+use crate::rig::{
+    AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig,
+};
+use crate::scenario::{AmplifierSettings, ControlLaw, FeedbackSetting, Scenario, TestSetting};
+use crate::tuning::{CrossoverCap, GaConfig, InitialPidConfig};
+
+/// Overrides of the scenario's study settings by the caller (e.g. the demo's time budget).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct JobConfig {
+    /// GA individuals per generation (default: `tuning.population`).
+    pub population: Option<usize>,
+    /// GA generations (default: `tuning.generations`).
+    pub generations: Option<usize>,
+    /// Run the full-model confirmation (default: `tuning.confirm`).
+    pub confirm: Option<bool>,
+    /// Excitation cycles of the confirmation (default: `tuning.confirm_excite_cycles`).
+    pub confirm_excite_cycles: Option<usize>,
+    /// Decay recorded by the confirmation [s] (default: `tuning.confirm_decay_s`).
+    pub confirm_decay_s: Option<f64>,
+}
+
+/// Settling fraction of the study's settling times (the paper's 3 %).
+pub(crate) const SETTLING_FRACTION: f64 = 0.03;
+
+/// Everything a run needs, resolved.
+#[derive(Debug, Clone)]
+pub(crate) struct Settings {
+    /// The rig (laser feedback; the MFC feedback is set after the calibration).
+    pub rig: RigConfig,
+    /// The MFC feedback sensor (index among the sensors), if configured.
+    pub mfc_feedback: Option<usize>,
+    /// Exciter (and first) frequency [Hz].
+    pub exciter_frequency_hz: f64,
+    /// Uncontrolled settling estimate T_s [s].
+    pub settling_estimate_s: f64,
+    /// The protocol's tests.
+    pub tests: Vec<TestKind>,
+    /// The free test identified for the initial PID.
+    pub identification: TestKind,
+    /// The free test the GA scores.
+    pub tuning_test: TestKind,
+    /// The GA.
+    pub ga: GaConfig,
+    /// The initial-PID design.
+    pub initial: InitialPidConfig,
+    /// Confirmation: (excitation cycles, decay [s] if fixed); `None`: no confirmation.
+    pub confirm: Option<(usize, Option<f64>)>,
+    /// Extra laws by name (PID filters still to take the initial PID's N).
+    pub extra: Vec<(String, ControlLaw)>,
+}
+
+/// T_s = ln(1/fraction)/(ζω) [s], or 60 periods without damping.
+fn settling_estimate(f_hz: f64, zeta: f64) -> f64 {
+    if zeta > 0.0 {
+        (1.0 / SETTLING_FRACTION).ln() / (zeta * TAU * f_hz)
+    } else {
+        60.0 / f_hz
+    }
+}
+
+fn amplifier(a: &AmplifierSettings, patch_capacitance_f: f64) -> AmplifierConfig {
+    AmplifierConfig {
+        gain_v_per_v: a.gain_v_per_v,
+        bias_v: a.bias_v,
+        min_output_v: a.min_output_v,
+        max_output_v: a.max_output_v,
+        power_limit_w: a.power_limit_w,
+        load_capacitance_f: a.load_capacitance_f.unwrap_or(patch_capacitance_f),
+    }
+}
+
+/// Capacitance of the first patch with `role` named `name` (or any, when `None`) [F].
+fn capacitance(model: &RigModel, role: Role, name: Option<&str>) -> Option<f64> {
+    model
+        .built
+        .patches
+        .iter()
+        .find(|p| p.role == role && name.is_none_or(|n| p.name == n))
+        .map(|p| p.capacitance_f)
+}
+
+/// Checks that the rig model has what the protocol drives.
+pub(crate) fn check_patches(scenario: &Scenario, model: &RigModel) -> Result<(), JobError> {
+    let count = |role| model.patches(role).count();
+    let reason = if count(Role::Actuator) == 0 {
+        Some("the study needs at least one actuator patch".to_owned())
+    } else if count(Role::Disturbance) != 1 {
+        Some(format!(
+            "the study needs exactly one disturbance patch (the exciter), found {}",
+            count(Role::Disturbance)
+        ))
+    } else if !model
+        .built
+        .model
+        .probes()
+        .iter()
+        .any(|p| p.name == scenario.study.rig.laser_probe)
+    {
+        Some(format!(
+            "rig.laser_probe = \"{}\": no such probe",
+            scenario.study.rig.laser_probe
+        ))
+    } else {
+        None
+    };
+    match reason {
+        Some(reason) => Err(JobError::Incomplete {
+            scenario: scenario.name.clone(),
+            reason,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The resolved settings of `scenario` on `model` with the caller's overrides.
+pub(crate) fn resolve(
+    scenario: &Scenario,
+    config: &JobConfig,
+    model: &RigModel,
+) -> Result<Settings, JobError> {
+    let study = &scenario.study;
+    let r = &study.rig;
+    let f1 = r.exciter_frequency_hz.unwrap_or(model.first_frequency_hz());
+    let t_s = settling_estimate(model.first_frequency_hz(), model.first_damping_ratio());
+    let (mfc_feedback, sensor_name) = match &r.feedback {
+        FeedbackSetting::Laser => (None, None),
+        FeedbackSetting::Mfc { sensor } => {
+            let names: Vec<&str> = model.patches(Role::Sensor).collect();
+            let index = sensor
+                .as_deref()
+                .map_or(Some(0), |s| names.iter().position(|n| *n == s));
+            (index, index.map(|i| names[i].to_owned()))
+        }
+    };
+    let exciter_c = capacitance(model, Role::Disturbance, None).unwrap_or(1.55e-9);
+    let rig = RigConfig {
+        laser: r.laser,
+        mfc_sensor: MfcSensorConfig {
+            capacitance_f: r
+                .mfc_capacitance_f
+                .or_else(|| capacitance(model, Role::Sensor, sensor_name.as_deref()))
+                .unwrap_or(MfcSensorConfig::default().capacitance_f),
+            series_resistance_ohm: r.mfc_series_resistance_ohm,
+            measuring_resistance_ohm: r.mfc_measuring_resistance_ohm,
+        },
+        daq: DaqConfig { ..r.daq },
+        amplifier: amplifier(
+            &r.amplifier,
+            capacitance(model, Role::Actuator, None).unwrap_or(4.7e-9),
+        ),
+        exciter: ExciterConfig {
+            drive_v: r.exciter_drive_v,
+            frequency_hz: f1,
+            amplifier: amplifier(&r.exciter_amplifier, exciter_c),
+        },
+        feedback: Feedback::Laser,
+        actuator_polarity: r
+            .actuator_polarity
+            .clone()
+            .unwrap_or_else(|| model.first_mode_polarity(&r.laser_probe)),
+    };
+    let fs = rig.daq.sample_rate_hz;
+    let settings = if study.tests.is_empty() {
+        TestSetting::defaults()
+    } else {
+        study.tests.clone()
+    };
+    let tests = settings
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let kind = test_kind(t, f1, t_s, r.exciter_drive_v);
+            validate(&kind, fs, f1, &format!("tests[{i}]"))?;
+            Ok(kind)
+        })
+        .collect::<Result<Vec<_>, JobError>>()?;
+    let identification = tests
+        .iter()
+        .find(|t| matches!(t, TestKind::Free { .. }))
+        .copied()
+        .unwrap_or_else(|| test_kind(&TestSetting::defaults()[0], f1, t_s, r.exciter_drive_v));
+    let tuning = &study.tuning;
+    let cycles = tuning.excite_cycles;
+    let tuning_test = TestKind::Free {
+        excite_cycles: cycles,
+        record_s: cycles as f64 / f1 + tuning.decay_s.unwrap_or(0.5 * t_s),
+    };
+    validate(&tuning_test, fs, f1, "tuning")?;
+    let ga = GaConfig {
+        population: config.population.unwrap_or(tuning.ga.population),
+        generations: config.generations.unwrap_or(tuning.ga.generations),
+        ..tuning.ga
+    };
+    ga.validate()?;
+    let confirm = config.confirm.unwrap_or(tuning.confirm).then(|| {
+        (
+            config
+                .confirm_excite_cycles
+                .or(tuning.confirm_excite_cycles)
+                .unwrap_or(cycles),
+            config.confirm_decay_s.or(tuning.confirm_decay_s),
+        )
+    });
+    Ok(Settings {
+        rig,
+        mfc_feedback,
+        exciter_frequency_hz: f1,
+        settling_estimate_s: t_s,
+        tests,
+        identification,
+        tuning_test,
+        initial: InitialPidConfig {
+            phase_margin_deg: tuning.phase_margin_deg,
+            filter_ratio: tuning.filter_ratio,
+            integral_ratio: tuning.integral_ratio,
+            cap: CrossoverCap::WithinBounds,
+            bounds: ga.bounds,
+        },
+        ga,
+        confirm,
+        extra: study
+            .controllers
+            .iter()
+            .map(|c| (c.name.clone(), c.law))
+            .collect(),
+    })
+}
+
+/// The test of a setting with its model-dependent defaults.
+fn test_kind(t: &TestSetting, f1: f64, t_s: f64, drive_v: f64) -> TestKind {
+    let continuous = 1.2 * t_s + 10.0;
+    match *t {
+        TestSetting::Free {
+            excite_cycles,
+            record_s,
+        } => TestKind::Free {
+            excite_cycles,
+            record_s: record_s.unwrap_or(excite_cycles as f64 / f1 + 1.5 * t_s),
+        },
+        TestSetting::Sine {
+            duration_s,
+            drive_v: v,
+            frequency_hz,
+        } => TestKind::Sine {
+            duration_s: duration_s.unwrap_or(continuous),
+            drive_v: v.unwrap_or(drive_v),
+            frequency_hz: frequency_hz.unwrap_or(f1),
+        },
+        TestSetting::Noise {
+            duration_s,
+            rms_v,
+            band_hz,
+            seed,
+        } => TestKind::Noise {
+            duration_s: duration_s.unwrap_or(continuous),
+            rms_v,
+            band_hz,
+            seed,
+        },
+    }
+}
+
+/// The protocol's checks of `test`, with its keys under `prefix` (`tests[0].record_s`; the
+/// GA's test reports `tuning.decay_s`).
+fn validate(test: &TestKind, fs: f64, f1: f64, prefix: &str) -> Result<(), ConfigError> {
+    test.validate(fs, f1).map_err(|mut e| {
+        let field = e.key.rsplit('.').next().unwrap_or_default().to_owned();
+        e.key = if prefix == "tuning" {
+            match field.as_str() {
+                "record_s" => "tuning.decay_s".to_owned(),
+                other => format!("tuning.{other}"),
+            }
+        } else {
+            format!("{prefix}.{field}")
+        };
+        e
+    })
+}
+
+/// The controller spec of an extra law, with its model-dependent defaults.
+pub(crate) fn extra_spec(law: &ControlLaw, f1: f64, filter_n_rad_s: f64) -> ControllerSpec {
+    let w1 = TAU * f1;
+    match *law {
+        ControlLaw::Pid {
+            kp,
+            ki,
+            kd,
+            filter_n_rad_s: n,
+        } => ControllerSpec::Pid {
+            kp,
+            ki,
+            kd,
+            filter_n_rad_s: n.unwrap_or(filter_n_rad_s),
+        },
+        ControlLaw::VelocityFeedback { gain, cutoff_rad_s } => ControllerSpec::VelocityFeedback {
+            gain,
+            cutoff_rad_s: cutoff_rad_s.unwrap_or(10.0 * w1),
+        },
+        ControlLaw::Ppf {
+            gain,
+            frequency_rad_s,
+            damping_ratio,
+        } => ControllerSpec::Ppf {
+            gain,
+            frequency_rad_s: frequency_rad_s.unwrap_or(w1),
+            damping_ratio,
+        },
+    }
+}
