@@ -4,7 +4,7 @@
 
 use crate::error::ReportError;
 use crate::names::check_file_name;
-use crate::table::Table;
+use crate::table::{Cell, Table};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
@@ -181,7 +181,19 @@ fn table_html(t: &Table, number: usize) -> Result<String, ReportError> {
         html.push_str("<tr>");
         for cell in row {
             let class = if cell.is_number() { " class=\"num\"" } else { "" };
-            let _ = write!(html, "<td{class}>{}</td>", escape_html(&cell.display()));
+            match cell {
+                Cell::Link { text, href } => {
+                    let _ = write!(
+                        html,
+                        "<td><a href=\"{}\">{}</a></td>",
+                        escape_html(href),
+                        escape_html(text)
+                    );
+                }
+                _ => {
+                    let _ = write!(html, "<td{class}>{}</td>", escape_html(&cell.display()));
+                }
+            }
         }
         html.push_str("</tr>\n");
     }

@@ -7,7 +7,8 @@
 //! - [`render_svg`] / [`render_png`]: drawing with plotters and an embedded font;
 //! - [`Table`], [`Report`]: tables and the HTML page;
 //! - [`OutputFolder`]: the only file-writing part (atomic commit of a result folder);
-//! - [`verify_report`]: an offline check of a written folder.
+//! - [`write_file_atomically`]: one file beside result folders (an index page);
+//! - [`verify_report`] / [`verify_page`]: an offline check of a written folder or page.
 
 pub mod error;
 pub mod figure;
@@ -25,7 +26,7 @@ pub use figure::{
     Marker, ModeShapeFigure, Overlay, OverlayShape, PlaneExtent, Series, SeriesColor, SeriesStyle,
 };
 pub use html::{FigureRef, Report, Section, escape_html};
-pub use output::{FigureFiles, OutputFolder};
+pub use output::{FigureFiles, OutputFolder, write_file_atomically};
 pub use render::{FieldLayout, PixelRect, field_layout, palette_rgb, render_png, render_svg};
 pub use table::{Cell, Table};
-pub use verify::verify_report;
+pub use verify::{verify_page, verify_report};

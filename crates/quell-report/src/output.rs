@@ -1,6 +1,7 @@
 //! The output folder, the only part of the crate that touches files: everything is written
 //! into a temporary sibling folder `.<name>.tmp-<pid>` and renamed onto the final path by
-//! `commit()`, so a half-written result is never presented as complete.
+//! `commit()`, so a half-written result is never presented as complete; and single files
+//! written the same way (`write_file_atomically`).
 
 use crate::error::ReportError;
 use crate::figure::Figure;
@@ -216,6 +217,26 @@ impl Drop for OutputFolder {
             release(&self.tmp_dir);
         }
     }
+}
+
+/// Writes `bytes` to `path` through a temporary sibling `.<name>.tmp-<pid>` renamed onto it,
+/// so that `path` never holds a partly written file (for a page beside result folders, such
+/// as an index). The parent folder must exist; the file name must be a plain name.
+pub fn write_file_atomically(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| ReportError::InvalidFileName {
+            name: path.display().to_string(),
+        })?;
+    check_file_name(name)?;
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    fs::write(&tmp, bytes).map_err(|e| ReportError::io(&tmp, e))?;
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        ReportError::io(path, e)
+    })
 }
 
 /// Shortest round-trip text of `v`; exponent form outside [1e-4, 1e15).

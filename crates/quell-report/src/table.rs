@@ -34,6 +34,14 @@ pub enum Cell {
         /// Significant digits (1..=17).
         digits: u8,
     },
+    /// A link to a file beside the page (a relative path of plain names, checked by
+    /// `verify_report`) or an anchor.
+    Link {
+        /// The text shown.
+        text: String,
+        /// The target, e.g. `single-board/report.html`.
+        href: String,
+    },
     /// Nothing.
     Empty,
 }
@@ -53,10 +61,18 @@ impl Cell {
         }
     }
 
+    /// A link cell.
+    pub fn link(text: impl Into<String>, href: impl Into<String>) -> Self {
+        Self::Link {
+            text: text.into(),
+            href: href.into(),
+        }
+    }
+
     /// The text shown for this cell.
     pub fn display(&self) -> String {
         match self {
-            Self::Text { text } => text.clone(),
+            Self::Text { text } | Self::Link { text, .. } => text.clone(),
             Self::Number { value, unit, digits } => format::with_unit(*value, *digits, unit),
             Self::Empty => String::new(),
         }

@@ -1,5 +1,5 @@
-//! Offline check of a written report folder: every local `src=`/`href=` in `report.html`
-//! must name an existing file inside the folder that decodes (PNG fully decoded, SVG
+//! Offline check of a written report folder: every local `src=`/`href=` in `report.html` (or
+//! another page) must name an existing file inside the folder that decodes (PNG fully decoded, SVG
 //! well-formed XML with an `<svg>` root, JSON parsed), and every `#anchor` must have an id.
 
 use crate::error::ReportError;
@@ -10,8 +10,14 @@ use std::path::{Component, Path};
 
 /// Checks `dir/report.html` and everything it references.
 pub fn verify_report(dir: impl AsRef<Path>) -> Result<(), ReportError> {
-    let dir = dir.as_ref();
-    let report = dir.join("report.html");
+    verify_page(dir.as_ref().join("report.html"))
+}
+
+/// Checks the HTML page at `page` and everything it references, relative to its folder (e.g.
+/// an index page linking the reports in its subfolders).
+pub fn verify_page(page: impl AsRef<Path>) -> Result<(), ReportError> {
+    let report = page.as_ref().to_path_buf();
+    let dir = report.parent().unwrap_or(Path::new("."));
     let html = fs::read_to_string(&report).map_err(|e| ReportError::io(&report, e))?;
     let ids: HashSet<String> = attribute_values(&html, "id").into_iter().collect();
     let mut references = attribute_values(&html, "src");

@@ -354,3 +354,39 @@ fn figures_round_trip_through_json() {
         assert!(back == fig, "{} did not round-trip", fig.title());
     }
 }
+
+#[test]
+fn shared_peak_magnitude_scales_the_mode_shape_colours() {
+    // Normalising by the figure's own largest magnitude and by that magnitude given
+    // explicitly is the same map; so is twice the values with twice the peak. A larger peak
+    // pales the map, a smaller one saturates it (clamped to the colour-bar ends).
+    let mode = common::mode_figure();
+    let own = mode.values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let png = |m: &ModeShapeFigure| render_png(&m.clone().into()).unwrap();
+    let base = png(&mode);
+    let explicit = ModeShapeFigure {
+        peak_magnitude: Some(own),
+        ..mode.clone()
+    };
+    assert_eq!(png(&explicit), base);
+    let doubled = ModeShapeFigure {
+        values: mode.values.iter().map(|v| 2.0 * v).collect(),
+        peak_magnitude: Some(2.0 * own),
+        ..mode.clone()
+    };
+    assert_eq!(png(&doubled), base);
+    for peak in [2.0 * own, 0.5 * own] {
+        let other = ModeShapeFigure {
+            peak_magnitude: Some(peak),
+            ..mode.clone()
+        };
+        assert_ne!(png(&other), base, "peak {peak}");
+    }
+    for bad in [0.0, -1.0, f64::NAN] {
+        let fig = ModeShapeFigure {
+            peak_magnitude: Some(bad),
+            ..mode.clone()
+        };
+        assert!(render_png(&fig.into()).is_err(), "peak {bad}");
+    }
+}

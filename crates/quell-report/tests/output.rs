@@ -175,3 +175,38 @@ fn verify_report_accepts_a_good_folder_and_catches_missing_and_corrupt_images() 
     drop(out);
     fs::remove_dir_all(parent).unwrap();
 }
+
+#[test]
+fn a_page_linking_subfolders_is_verified_relative_to_its_folder() {
+    let parent = common::scratch("index");
+    let out = OutputFolder::create(parent.join("run-a")).unwrap();
+    small_report(&out);
+    out.commit().unwrap();
+    let index = Report {
+        title: "index".into(),
+        sections: vec![Section {
+            heading: "Runs".into(),
+            tables: vec![
+                Table::new("Reports", vec!["Run".into()])
+                    .with_row(vec![Cell::link("a", "run-a/report.html")]),
+            ],
+            ..Section::default()
+        }],
+    };
+    let page = parent.join("index.html");
+    write_file_atomically(&page, index.to_html().unwrap().as_bytes()).unwrap();
+    assert!(tmp_siblings(&parent).is_empty());
+    verify_page(&page).unwrap();
+    // Replacing the page keeps it whole; a link to a missing report is caught.
+    let html = fs::read_to_string(&page).unwrap().replace("run-a/", "run-b/");
+    write_file_atomically(&page, html.as_bytes()).unwrap();
+    assert!(matches!(
+        verify_page(&page),
+        Err(ReportError::MissingAsset { .. })
+    ));
+    assert!(matches!(
+        write_file_atomically(parent.join("bad name.html"), b"x"),
+        Err(ReportError::InvalidFileName { .. })
+    ));
+    fs::remove_dir_all(parent).unwrap();
+}

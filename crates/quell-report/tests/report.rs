@@ -79,3 +79,25 @@ fn ragged_table_and_unsafe_figure_name_are_errors() {
     r.sections[1].figures[0].name = "../etc/passwd".into();
     assert!(matches!(r.to_html(), Err(ReportError::InvalidFileName { .. })));
 }
+
+#[test]
+fn link_cells_are_escaped_anchors() {
+    let report = Report {
+        title: "index".into(),
+        sections: vec![Section {
+            heading: "Runs".into(),
+            tables: vec![
+                Table::new("Reports", vec!["Run".into()])
+                    .with_row(vec![Cell::link("a & b", "a/report.html?x=\"1\"")]),
+            ],
+            ..Section::default()
+        }],
+    };
+    let html = report.to_html().unwrap();
+    assert!(
+        html.contains("<td><a href=\"a/report.html?x=&quot;1&quot;\">a &amp; b</a></td>"),
+        "{html}"
+    );
+    assert_eq!(Cell::link("t", "h").display(), "t");
+    assert!(!Cell::link("1", "h").is_number());
+}

@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 ///
 /// `values[j * nx + i]` is the displacement at node `i` (along x, from `extent.x_min`) in
 /// node row `j` (along y, from `extent.y_min`). The scale is arbitrary: the map is normalised
-/// by the largest magnitude and its colour bar runs from −1 to 1.
+/// by the largest magnitude (or by `peak_magnitude`, to share one scale between the figures of
+/// several panels of one mode) and its colour bar runs from −1 to 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModeShapeFigure {
     /// Title; the frequency is appended, e.g. "Mode 1 (2.361 Hz)".
@@ -37,6 +38,10 @@ pub struct ModeShapeFigure {
     pub color_map: ColorMap,
     /// Outlines drawn on top.
     pub overlays: Vec<Overlay>,
+    /// The magnitude mapped to ±1; `None` uses the largest |value| of this figure. Larger
+    /// magnitudes are clamped to the colour-bar ends.
+    #[serde(default)]
+    pub peak_magnitude: Option<f64>,
     /// Output size.
     pub size: FigureSize,
 }
@@ -56,6 +61,7 @@ impl Default for ModeShapeFigure {
             levels: 16,
             color_map: ColorMap::BlueWhiteRed,
             overlays: Vec::new(),
+            peak_magnitude: None,
             size: FigureSize::default(),
         }
     }
@@ -78,6 +84,16 @@ impl ModeShapeFigure {
         check_finite(fig, "values", &self.values)?;
         check_finite(fig, "frequency_hz", &[self.frequency_hz])?;
         self.extent.validate(fig)?;
+        if let Some(peak) = self.peak_magnitude
+            && !(peak.is_finite() && peak > 0.0)
+        {
+            return Err(ReportError::NonFinite {
+                figure: fig.to_owned(),
+                item: "peak_magnitude (must be finite and > 0)".to_owned(),
+                index: 0,
+                value: peak,
+            });
+        }
         validate_overlays(fig, &self.overlays)
     }
 }

@@ -1,4 +1,5 @@
-//! Drawing of mode shapes: nodal values normalised by their largest magnitude, bilinearly
+//! Drawing of mode shapes: nodal values normalised by their largest magnitude (or a given one,
+//! clamped to ±1), bilinearly
 //! interpolated onto a fine raster and quantised into filled contour bands, with the nodal
 //! lines (zero level, by marching squares on the node grid) drawn on top.
 
@@ -68,10 +69,12 @@ fn raster_size(fig: &ModeShapeFigure) -> (usize, usize) {
     (cols, rows)
 }
 
-/// The shape divided by its largest magnitude, sampled bilinearly at the centres of a
+/// The shape divided by its largest (or the given peak) magnitude and clamped to ±1, sampled bilinearly at the centres of a
 /// `cols × rows` raster (row-major from `y_min`); magnitudes below `ZERO_TOL` become 0.
 fn normalised_raster(fig: &ModeShapeFigure, cols: usize, rows: usize) -> Vec<f64> {
-    let peak = fig.values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let peak = fig
+        .peak_magnitude
+        .unwrap_or_else(|| fig.values.iter().fold(0.0_f64, |a, v| a.max(v.abs())));
     let scale = if peak > 0.0 { 1.0 / peak } else { 0.0 };
     let grid = NodeGrid {
         nx: fig.nx,
@@ -83,7 +86,7 @@ fn normalised_raster(fig: &ModeShapeFigure, cols: usize, rows: usize) -> Vec<f64
         .map(|(c, r)| {
             let u = (c as f64 + 0.5) / cols as f64;
             let v = (r as f64 + 0.5) / rows as f64;
-            let w = grid.sample(u, v) * scale;
+            let w = (grid.sample(u, v) * scale).clamp(-1.0, 1.0);
             if w.abs() < ZERO_TOL { 0.0 } else { w }
         })
         .collect()
