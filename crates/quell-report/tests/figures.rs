@@ -390,3 +390,34 @@ fn shared_peak_magnitude_scales_the_mode_shape_colours() {
         assert!(render_png(&fig.into()).is_err(), "peak {bad}");
     }
 }
+
+#[test]
+fn dense_saturated_zigzag_stays_inside_the_plot() {
+    // A square wave between ±1000 switching every 1–3 samples over 17 000 samples (a clamped
+    // control voltage): after decimation many points share a pixel. No pixel of the series'
+    // colour may appear in the title band (top 45 px) or below the x-axis labels.
+    let n = 17_000;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+    let y: Vec<f64> = (0..n)
+        .map(|i| {
+            if (i / (1 + i % 3)) % 2 == 0 {
+                1000.0
+            } else {
+                -1000.0
+            }
+        })
+        .collect();
+    let colour = (213, 94, 0);
+    let fig = LineFigure::new("zigzag", "Time (s)", "Voltage (V)").with_series(
+        Series::new("u", t, y).with_style(SeriesStyle {
+            color: SeriesColor::Rgb(colour.0, colour.1, colour.2),
+            ..SeriesStyle::default()
+        }),
+    );
+    let (w, h, rgb) = common::decode_rgb(&render_png(&fig.into()).unwrap());
+    let stray = (0..w as i32)
+        .flat_map(|x| (0..45).chain(h as i32 - 20..h as i32).map(move |y| (x, y)))
+        .filter(|&(x, y)| common::pixel(&rgb, w, x, y) == colour)
+        .count();
+    assert_eq!(stray, 0);
+}

@@ -1,11 +1,17 @@
 //! Drawing of line figures: data mapped to plot coordinates (log10 on log axes), clipped,
-//! decimated, drawn with the series style, then the border and the legend.
+//! decimated, thinned to pixel spacing, drawn with the series style, then the border and the legend.
 
 use super::DrawError;
 use super::axes::{self, AxesLayout, AxesRequest, Chart};
 use super::fonts::{self, TICK_PX};
 use super::palette::series_color;
-use super::polyline::{Window, clip, decimate, split_runs};
+use super::polyline::{Window, clip, decimate, split_runs, split_sharp_turns, thin_to_pixels};
+
+/// Shortest segment drawn [px]: shorter ones may round to zero length in plotters.
+const MIN_SEGMENT_PX: f64 = 1.5;
+/// Largest turn drawn as one joint [rad] (120°): the inner corner of a joint stays within
+/// twice the half-width of the line.
+const MAX_TURN_RAD: f64 = 2.0 * std::f64::consts::FRAC_PI_3;
 use super::ticks::{self, Axis};
 use crate::figure::{LegendPosition, LineFigure, LineKind, Marker, Series};
 use plotters::coord::Shift;
@@ -106,10 +112,16 @@ fn draw_series<DB: DrawingBackend>(
     };
     let runs = split_runs(s.x.iter().zip(&s.y).map(|(&x, &y)| to_plot(fig, x, y)));
     let columns = l.plot.width().max(1) as usize;
+    let px_per_unit = (
+        f64::from(l.plot.width().max(1)) / (l.x.hi - l.x.lo),
+        f64::from(l.plot.height().max(1)) / (l.y.hi - l.y.lo),
+    );
     let pieces: Vec<Vec<(f64, f64)>> = runs
         .iter()
         .flat_map(|run| clip(run, &window))
         .map(|p| decimate(p, l.x.lo, l.x.hi, columns))
+        .map(|p| thin_to_pixels(p, px_per_unit, MIN_SEGMENT_PX))
+        .flat_map(|p| split_sharp_turns(p, px_per_unit, MAX_TURN_RAD))
         .collect();
     let style = color.stroke_width(s.style.width_px);
     if s.style.width_px > 0 {

@@ -1,6 +1,9 @@
 //! Polyline preparation in plot coordinates: breaking lines at masked points, clipping to
-//! the axis rectangle (Liang–Barsky), and min/max decimation of dense monotonic series so
-//! that long time histories stay small in SVG without losing their envelope.
+//! the axis rectangle (Liang–Barsky), min/max decimation of dense monotonic series so that
+//! long time histories stay small in SVG without losing their envelope, thinning of points
+//! closer than a pixel, and splitting at sharp turns: plotters' wide-line polygoniser turns a
+//! zero-length segment, or the inner corner of a near-reversal (a clamped signal switching
+//! between its limits), into stray spikes across the image.
 
 /// An axis-aligned rectangle in plot coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,6 +143,69 @@ pub(crate) fn decimate(run: Vec<(f64, f64)>, x0: f64, x1: f64, columns: usize) -
     out
 }
 
+/// Drops every point closer than `min_px` pixels (in both directions) to the last point
+/// kept, `px_per_unit` being the pixel scale of x and y; the last point replaces the last kept
+/// one if they are too close, so the line still ends where it ends.
+pub(crate) fn thin_to_pixels(run: Vec<(f64, f64)>, px_per_unit: (f64, f64), min_px: f64) -> Vec<(f64, f64)> {
+    let near = |a: (f64, f64), b: (f64, f64)| {
+        ((a.0 - b.0) * px_per_unit.0).abs() < min_px && ((a.1 - b.1) * px_per_unit.1).abs() < min_px
+    };
+    let Some((&last, body)) = run.split_last() else {
+        return run;
+    };
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(run.len());
+    for &p in body {
+        if out.last().is_none_or(|&q| !near(p, q)) {
+            out.push(p);
+        }
+    }
+    match out.last() {
+        Some(&q) if near(last, q) && out.len() > 1 => {
+            out.pop();
+            out.push(last);
+        }
+        Some(&q) if near(last, q) => {}
+        _ => out.push(last),
+    }
+    out
+}
+
+/// Splits a polyline at every vertex where it turns by more than `max_turn_rad` (in pixel
+/// space, `px_per_unit` being the pixel scale of x and y): each piece then has only joints
+/// whose inner corner lies within `d / cos(max_turn_rad / 2)` of the line.
+pub(crate) fn split_sharp_turns(
+    run: Vec<(f64, f64)>,
+    px_per_unit: (f64, f64),
+    max_turn_rad: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let px = |p: (f64, f64)| (p.0 * px_per_unit.0, p.1 * px_per_unit.1);
+    let cos_max = max_turn_rad.cos();
+    let mut pieces = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for (k, &p) in run.iter().enumerate() {
+        current.push(p);
+        if k == 0 || k + 1 == run.len() {
+            continue;
+        }
+        let (a, b, c) = (px(run[k - 1]), px(p), px(run[k + 1]));
+        let (u, v) = ((b.0 - a.0, b.1 - a.1), (c.0 - b.0, c.1 - b.1));
+        let norms = (u.0.hypot(u.1)) * (v.0.hypot(v.1));
+        let cos_turn = if norms > 0.0 {
+            (u.0 * v.0 + u.1 * v.1) / norms
+        } else {
+            1.0
+        };
+        if cos_turn < cos_max {
+            pieces.push(std::mem::take(&mut current));
+            current.push(p);
+        }
+    }
+    if !current.is_empty() {
+        pieces.push(current);
+    }
+    pieces
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,6 +234,44 @@ mod tests {
     fn runs_break_at_masked_points() {
         let runs = split_runs([Some((0.0, 0.0)), None, Some((1.0, 1.0)), Some((2.0, 2.0))]);
         assert_eq!(runs, vec![vec![(0.0, 0.0)], vec![(1.0, 1.0), (2.0, 2.0)]]);
+    }
+
+    #[test]
+    fn thinning_keeps_points_a_pixel_apart_and_the_ends() {
+        let run = vec![
+            (0.0, 0.0),
+            (0.1, 0.0),
+            (0.2, 5.0),
+            (0.25, 5.2),
+            (3.0, 5.0),
+            (3.2, 5.0),
+        ];
+        let out = thin_to_pixels(run, (1.0, 1.0), 1.5);
+        assert_eq!(out, vec![(0.0, 0.0), (0.2, 5.0), (3.2, 5.0)]);
+        assert_eq!(
+            thin_to_pixels(vec![(0.0, 0.0), (0.1, 0.1)], (1.0, 1.0), 1.5),
+            vec![(0.0, 0.0)]
+        );
+        assert!(thin_to_pixels(Vec::new(), (1.0, 1.0), 1.5).is_empty());
+    }
+
+    #[test]
+    fn reversals_split_the_line_and_gentle_bends_do_not() {
+        let zigzag = vec![(0.0, 0.0), (0.1, 10.0), (0.2, 0.0), (1.2, 0.5), (2.2, 0.0)];
+        let pieces = split_sharp_turns(zigzag, (1.0, 1.0), 2.0);
+        assert_eq!(
+            pieces,
+            vec![
+                vec![(0.0, 0.0), (0.1, 10.0)],
+                vec![(0.1, 10.0), (0.2, 0.0)],
+                vec![(0.2, 0.0), (1.2, 0.5), (2.2, 0.0)],
+            ]
+        );
+        let straight = vec![(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)];
+        assert_eq!(
+            split_sharp_turns(straight.clone(), (1.0, 1.0), 2.0),
+            vec![straight]
+        );
     }
 
     #[test]
