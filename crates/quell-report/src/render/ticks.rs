@@ -126,6 +126,9 @@ pub(crate) fn logarithmic(lo: f64, hi: f64, target: usize) -> Axis {
         .flat_map(|d| [1.0, 2.0, 5.0].map(move |m: f64| (d as f64 + m.log10(), m * 10f64.powi(d))))
         .filter(|(v, _)| in_range(*v))
         .collect();
+    if candidates.len() < 2 {
+        return narrow_logarithmic(lo, hi, target);
+    }
     let ticks: Vec<f64> = candidates.iter().map(|c| c.0).collect();
     let labels = candidates
         .iter()
@@ -137,6 +140,26 @@ pub(crate) fn logarithmic(lo: f64, hi: f64, target: usize) -> Axis {
         hi,
         ticks,
         minor,
+        labels,
+    }
+}
+
+/// A log axis spanning less than a 1–2–5 step (e.g. 72 to 81): the nice linear ticks of the
+/// data values, placed at their logarithms.
+fn narrow_logarithmic(lo: f64, hi: f64, target: usize) -> Axis {
+    let values = linear(10f64.powf(lo), 10f64.powf(hi), target);
+    let (ticks, labels) = values
+        .ticks
+        .iter()
+        .zip(values.labels)
+        .filter(|(v, _)| **v > 0.0)
+        .map(|(v, l)| (v.log10(), l))
+        .unzip();
+    Axis {
+        lo,
+        hi,
+        ticks,
+        minor: Vec::new(),
         labels,
     }
 }
@@ -217,6 +240,16 @@ mod tests {
         assert_eq!(a.labels, ["0.5", "1", "2"]);
         let a = logarithmic(-12.0, 0.0, 6);
         assert_eq!(a.labels, ["10¯¹²", "10¯⁹", "10¯⁶", "10¯³", "10⁰"]);
+    }
+
+    #[test]
+    fn narrow_log_axis_gets_linear_value_ticks() {
+        // 72 to 81 holds no 1-2-5 value: ticks at 72, 74, … 80 placed at their logarithms.
+        let a = logarithmic(72f64.log10(), 81f64.log10(), 5);
+        assert!(a.ticks.len() >= 2, "{a:?}");
+        assert_eq!(a.labels.first().map(String::as_str), Some("72"));
+        assert!((a.ticks[0] - 72f64.log10()).abs() < 1e-12);
+        assert!(a.ticks.iter().all(|&t| t >= a.lo - 1e-12 && t <= a.hi + 1e-12));
     }
 
     #[test]
