@@ -4,6 +4,7 @@
 
 mod cmd;
 mod exit;
+mod study_report;
 
 use clap::{Parser, Subcommand};
 
@@ -19,12 +20,14 @@ struct Cli {
 enum Command {
     /// Time the kernels, assembly and modal analysis in-process.
     Bench(cmd::bench::Args),
-    /// The main job on the embedded paper scenario.
+    /// The paper's study on both embedded boards, into quell-out/ with an index page.
     Demo(cmd::demo::Args),
     /// Natural frequencies and mode shapes of a scenario.
     Modal(cmd::modal::Args),
     /// Rank patch positions by the mode's strain energy under the footprint (paper Fig. 3).
     Placement(cmd::placement::Args),
+    /// The whole study of a scenario: identification, PID tuning, tests, report folder.
+    Run(cmd::run::Args),
     /// Time simulation of a scenario (generalized-α).
     Simulate(cmd::simulate::Args),
     /// Nonlinear static equilibrium of a scenario under its loads.
@@ -46,6 +49,7 @@ fn main() -> std::process::ExitCode {
         Command::Demo(args) => cmd::demo::run(args),
         Command::Modal(args) => cmd::modal::run(args),
         Command::Placement(args) => cmd::placement::run(args),
+        Command::Run(args) => cmd::run::run(args),
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::Static(args) => cmd::static_::run(args),
         Command::Scenarios(args) => cmd::scenarios::run(args),

@@ -1,4 +1,4 @@
-//! `quell modal`, `quell static` and `quell demo` end to end: output shape, exit codes and the
+//! `quell modal` and `quell static` end to end: output shape, exit codes and the
 //! messages for invalid input (exit 2, naming the key) and numerical failure (exit 3).
 
 use std::process::{Command, Output};
@@ -59,8 +59,8 @@ fn stderr(o: &Output) -> String {
 /// Reference: paper Table 2, first ANSYS frequency of the single board 2.3605 Hz, to which the
 /// embedded scenario's thickness is calibrated (within 1e-4 relative).
 #[test]
-fn demo_reports_the_calibrated_first_frequency() {
-    let out = quell(&["demo", "--json"]);
+fn single_board_has_the_calibrated_first_frequency() {
+    let out = quell(&["modal", "single-board", "--json"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let f1 = doc["frequencies_hz"][0].as_f64().unwrap();

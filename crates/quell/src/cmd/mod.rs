@@ -5,6 +5,7 @@ pub mod demo;
 pub mod identify;
 pub mod modal;
 pub mod placement;
+pub mod run;
 pub mod scenarios;
 pub mod show;
 pub mod simulate;
