@@ -20,4 +20,4 @@ pub use newton::{LineSearchConfig, LineSearchKind, NewtonConfig, NewtonProblem, 
 pub use rayleigh::{RayleighCoefficients, RayleighDamped};
 pub use reduce::{ReductionConfig, ReductionInput, StateSpaceModel, linearize, reduce};
 pub use statics::{StaticConfig, StaticSolution, solve_static};
-pub use system::{Coordinates, MatrixWeights, MechanicalSystem, SparseMatrix, StaticSystem};
+pub use system::{Coordinates, LowRankDamping, MatrixWeights, MechanicalSystem, SparseMatrix, StaticSystem};

@@ -159,6 +159,10 @@ impl<S: MechanicalSystem> MechanicalSystem for RayleighDamped<'_, S> {
         mul_add(&self.damping, v, 1.0, out);
     }
 
+    fn low_rank_damping(&self) -> Option<crate::system::LowRankDamping<'_>> {
+        self.system.low_rank_damping()
+    }
+
     fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
         let base = self.system.iteration_matrix(q, v, t, w);
         if w.damping == 0.0 {

@@ -83,8 +83,25 @@ pub trait MechanicalSystem: Coordinates + Sync {
     fn mass_matrix(&self) -> &SparseMatrix;
     /// Writes `f(q, v, t) = f_int(q) + f_damp(q, v) − f_app(q, t)` (length n) into `out` [N].
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]);
-    /// `w.stiffness·∂f/∂q + w.damping·∂f/∂v + w.mass·M` at (q, v, t), n × n.
+    /// `w.stiffness·∂f/∂q + w.damping·∂f/∂v + w.mass·M` at (q, v, t), n × n, without the
+    /// [`low_rank_damping`](Self::low_rank_damping) term.
     fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix;
+    /// A viscous force `Σᵢ cᵢ uᵢ (uᵢᵀ v)` that `force_residual` includes and
+    /// `iteration_matrix` leaves out because its dense rank-k matrix `U diag(c) Uᵀ` would fill
+    /// the sparse one (modal damping: uᵢ = Mφᵢ, cᵢ = 2ζᵢωᵢ). The integrator adds it to its
+    /// solves exactly by the Sherman–Morrison–Woodbury formula. Default: none.
+    fn low_rank_damping(&self) -> Option<LowRankDamping<'_>> {
+        None
+    }
+}
+
+/// The rank-k viscous term `Σᵢ cᵢ uᵢ uᵢᵀ` of [`MechanicalSystem::low_rank_damping`].
+#[derive(Debug, Clone, Copy)]
+pub struct LowRankDamping<'a> {
+    /// The vectors uᵢ, each of length n.
+    pub vectors: &'a [Vec<f64>],
+    /// The rates cᵢ > 0 [1/s] (for mass-normalised uᵢ = Mφᵢ).
+    pub rates: &'a [f64],
 }
 
 /// A system in static equilibrium under proportional loading `f_int(q) − s·f_app(q) = 0`.

@@ -33,8 +33,8 @@ use quell_control::ControlError;
 use quell_dynamics::integrator::StepNewtonConfig;
 use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
-    Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, MatrixWeights,
-    MechanicalSystem, SparseMatrix, StaticSystem, solve_static,
+    Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, LowRankDamping,
+    MatrixWeights, MechanicalSystem, SparseMatrix, StaticSystem, solve_static,
 };
 use quell_fem::Model;
 use quell_fem::model::Drive;
@@ -361,9 +361,12 @@ impl StaticSystem for Biased<'_> {
 
 /// Classical viscous damping of chosen modes: f_d = Σᵢ cᵢ (Mφᵢ)(Mφᵢ)ᵀ v with cᵢ = 2ζᵢωᵢ for
 /// mass-normalised modes φᵢ, so that mode i alone gets the damping ratio ζᵢ and the other
-/// modes none. It is left out of the integrator's iteration matrix: its term (γ'/β')·C is
-/// about 10⁻⁶ of the stiffness term K/β' at the DAQ step for every mode it damps (for mode i
-/// the ratio is 2ζᵢγh/ωᵢ), so Newton's rate is unchanged.
+/// modes none. Its dense rank-k matrix stays out of the sparse iteration matrix; the plant
+/// declares it as the system's low-rank damping, which the integrator adds to its solves
+/// exactly (Sherman–Morrison–Woodbury). Left out, its share of the iteration matrix, γh·cᵢ
+/// against the mass term (up to 0.2 for the modes at the rate cap), was the contraction of
+/// every Newton iteration: seven or eight iterations per sample under the rig's noisy PID
+/// command on the single board.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalDampingForce {
     /// Mφᵢ of each damped mode.
@@ -419,6 +422,15 @@ impl Coordinates for Damped<'_> {
     fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
         self.drive.constraint_jacobian(q)
     }
+    fn constraint_force_jacobian(&self, q: &[f64], lambda: &[f64]) -> Option<SparseMatrix> {
+        self.drive.constraint_force_jacobian(q, lambda)
+    }
+    fn constraint_acceleration_term(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.drive.constraint_acceleration_term(q, v, out)
+    }
+    fn constraint_jacobian_is_constant(&self) -> bool {
+        self.drive.constraint_jacobian_is_constant()
+    }
 }
 
 impl MechanicalSystem for Damped<'_> {
@@ -433,6 +445,12 @@ impl MechanicalSystem for Damped<'_> {
     }
     fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
         self.drive.iteration_matrix(q, v, t, w)
+    }
+    fn low_rank_damping(&self) -> Option<LowRankDamping<'_>> {
+        self.damping.map(|d| LowRankDamping {
+            vectors: &d.vectors,
+            rates: &d.rates,
+        })
     }
 }
 

@@ -329,6 +329,13 @@ fn damping_ratios(
     }
 }
 
+/// Relative Ritz-residual bound of the reduced model's modes. Looser than the modal
+/// analysis's default 1e-10: about a biased, pre-stressed equilibrium of the double board the
+/// residual stalls at its round-off floor near 4e-10 and Lanczos restarts to its limit; 1e-8
+/// still gives the eigenvalues to ~1e-16 and the shapes to ~1e-8, far below what the state
+/// space needs.
+const MODAL_TOLERANCE: f64 = 1e-8;
+
 /// Builds the reduced model of `built` (see the module docs for the channels and states).
 pub fn reduced_model(built: &BuiltModel, config: &ReducedModelConfig) -> Result<ReducedModel, ReducedError> {
     let model = &built.model;
@@ -346,6 +353,7 @@ pub fn reduced_model(built: &BuiltModel, config: &ReducedModelConfig) -> Result<
     let stiffness = model.static_tangent(&q, s);
     let modal = ModalConfig {
         mode_count: config.modes,
+        tolerance: MODAL_TOLERANCE,
         ..Default::default()
     };
     let modes = modal_analysis(&stiffness, model.mass_matrix(), constraints, &modal)?.modes;

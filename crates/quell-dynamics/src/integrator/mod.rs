@@ -36,6 +36,7 @@
 //! plate at ρ∞ ≥ 0.99 stopping after one iteration on a carried η ≈ 1e-3 made later steps
 //! need more iterations than it saved, while at ρ∞ = 0.9 it saves about 10 %.
 
+mod low_rank;
 mod params;
 mod solve;
 mod state;

@@ -2,6 +2,7 @@
 //! matrix, and the update of the α-acceleration. The factorization of the iteration matrix
 //! lives here and survives across steps while the step size is unchanged.
 
+use super::low_rank::LowRankCorrection;
 use super::params::AlphaParameters;
 use super::state::{DynamicState, check};
 use super::{JacobianUpdate, StepNewtonConfig};
@@ -38,6 +39,8 @@ pub(super) struct StepSolver {
     mass: CompactMass,
     /// The velocity projection, if enabled.
     projection: Option<VelocityProjection>,
+    /// The system's low-rank damping added to the solves.
+    low_rank: LowRankCorrection,
 }
 
 impl StepSolver {
@@ -50,6 +53,7 @@ impl StepSolver {
             carried_eta: None,
             mass: CompactMass::default(),
             projection: velocity_projection.then(VelocityProjection::default),
+            low_rank: LowRankCorrection::default(),
         }
     }
 
@@ -143,6 +147,10 @@ impl StepSolver {
             if stale || refactor || policy == JacobianUpdate::EveryIteration {
                 let matrix = iteration_matrix(system, &x, t, bp, gp, phi_q);
                 self.solver.factorize(&matrix)?;
+                match system.low_rank_damping() {
+                    Some(d) => self.low_rank.rebuild(&self.solver, d, gp / bp, n + m)?,
+                    None => self.low_rank.clear(),
+                }
                 self.factor_h = Some(h);
                 report.factorizations += 1;
                 refactor = false;
@@ -154,6 +162,7 @@ impl StepSolver {
                 *r = -*r;
             }
             self.solver.solve_in_place(&mut rhs)?;
+            self.low_rank.apply(&mut rhs);
             x.apply(&rhs, bp, gp);
             check(t, "position", &x.q)?;
             check(t, "velocity", &x.v)?;

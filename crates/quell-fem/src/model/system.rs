@@ -52,6 +52,10 @@ impl Coordinates for Model {
     fn constraint_jacobian(&self, _q: &[f64]) -> SparseMatrix {
         self.constraint_jacobian.clone()
     }
+    /// Every joint constraint is linear in the nodal coordinates (r = S q), so Φ_q is constant.
+    fn constraint_jacobian_is_constant(&self) -> bool {
+        true
+    }
 }
 
 impl StaticSystem for Model {
@@ -82,6 +86,9 @@ impl Coordinates for Drive<'_> {
     }
     fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
         self.model.constraint_jacobian(q)
+    }
+    fn constraint_jacobian_is_constant(&self) -> bool {
+        self.model.constraint_jacobian_is_constant()
     }
 }
 

@@ -7,6 +7,7 @@
 use std::time::Instant;
 
 use quell_control::controller::{Pid, PidConfig};
+use quell_dynamics::integrator::StepNewtonConfig;
 
 use super::JobError;
 use super::plants::RigModel;
@@ -71,6 +72,7 @@ pub(crate) fn confirm(
         rho_inf: s.plant.rho_inf,
         actuator_bias_v: a.bias_v,
         exciter_bias_v: e.bias_v,
+        newton: rig_newton(),
         ..FullPlantConfig::default()
     };
     let full = match &model.damping {
@@ -115,6 +117,19 @@ pub(crate) fn confirm(
         peak_displacement_m: max_abs(&mut full_record.displacement_m.iter().copied()),
         full_model_wall_s: wall,
     })
+}
+
+/// Newton tolerances of the full model on the rig: increments below 10 nm + 1e-6·|q|, 2 500
+/// times below the laser's 25 µm noise, instead of the integrator's default 0.1 nm + 1e-8·|q|
+/// (made for the conservation tests). Under the noisy PID command every sample jumps the
+/// patches' in-plane forces, the predictor misses by millimetres in the membrane
+/// coordinates, and the default tolerance costs about four extra iterations per sample.
+fn rig_newton() -> StepNewtonConfig {
+    StepNewtonConfig {
+        relative_tolerance: 1e-6,
+        absolute_tolerance: 1e-8,
+        ..StepNewtonConfig::default()
+    }
 }
 
 fn pid(config: &PidConfig) -> Result<Pid, JobError> {
