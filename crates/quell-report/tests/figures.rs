@@ -421,3 +421,27 @@ fn dense_saturated_zigzag_stays_inside_the_plot() {
         .count();
     assert_eq!(stray, 0);
 }
+
+#[test]
+fn bar_series_take_an_explicit_colour() {
+    let colour = (1, 200, 3);
+    let fig = |c: SeriesColor| -> Figure {
+        BarFigure {
+            title: "bars".into(),
+            categories: vec!["a".into(), "b".into()],
+            series: vec![BarSeries::new("s", vec![1.0, 2.0]).with_color(c)],
+            ..BarFigure::default()
+        }
+        .into()
+    };
+    let count = |f: Figure| {
+        let (w, h, rgb) = common::decode_rgb(&render_png(&f).unwrap());
+        (0..w as i32)
+            .flat_map(|x| (0..h as i32).map(move |y| (x, y)))
+            .filter(|&(x, y)| common::pixel(&rgb, w, x, y) == colour)
+            .count()
+    };
+    // Two bars of about a third of the plot's height and width each: thousands of pixels.
+    assert!(count(fig(SeriesColor::Rgb(colour.0, colour.1, colour.2))) > 5000);
+    assert_eq!(count(fig(SeriesColor::Auto)), 0);
+}

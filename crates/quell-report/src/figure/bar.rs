@@ -1,7 +1,7 @@
 //! Grouped bar charts: one group of bars per category, one bar per series (e.g. the 3 %
 //! settling time of each controller in each test).
 
-use super::{FigureSize, check_finite, check_len, empty};
+use super::{FigureSize, SeriesColor, check_finite, check_len, empty};
 use crate::error::ReportError;
 use serde::{Deserialize, Serialize};
 
@@ -34,6 +34,9 @@ pub struct BarSeries {
     pub label: String,
     /// One value per category.
     pub values: Vec<f64>,
+    /// Bar colour (default: the palette entry of the series' position).
+    #[serde(default)]
+    pub color: SeriesColor,
 }
 
 impl BarSeries {
@@ -42,7 +45,14 @@ impl BarSeries {
         Self {
             label: label.into(),
             values,
+            color: SeriesColor::Auto,
         }
+    }
+
+    /// Replaces the colour (builder style).
+    pub fn with_color(mut self, color: SeriesColor) -> Self {
+        self.color = color;
+        self
     }
 }
 

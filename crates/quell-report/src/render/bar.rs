@@ -4,7 +4,7 @@
 use super::DrawError;
 use super::axes::{self, AxesRequest, Chart};
 use super::fonts::{self, TICK_PX};
-use super::palette::palette_rgb;
+use super::palette::series_color;
 use super::ticks::{self, Axis};
 use crate::figure::BarFigure;
 use plotters::coord::Shift;
@@ -43,8 +43,7 @@ pub(super) fn draw<DB: DrawingBackend>(
     axes::draw_mesh(&mut chart, &l, &fig.x_label, &fig.y_label, (false, true))?;
     let bar_w = GROUP_WIDTH / fig.series.len() as f64;
     for (k, s) in fig.series.iter().enumerate() {
-        let (r, g, b) = palette_rgb(k);
-        let color = RGBColor(r, g, b);
+        let color = series_color(s.color, k);
         let left = |i: usize| i as f64 - GROUP_WIDTH / 2.0 + k as f64 * bar_w;
         let bars = s.values.iter().enumerate().map(|(i, &v)| {
             let top = v.clamp(y0, y1);
