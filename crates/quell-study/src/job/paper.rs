@@ -1,8 +1,8 @@
-//! What the paper measured and the embedded boards lack: the structural damping. The paper
+//! What the paper measured of the structural damping. The paper
 //! identifies ζ = 0.023 (single board) and ζ = 0.033 (double board) from free decays (section
-//! 3.2, Eqs. 71–79; erratum 5); the embedded scenarios have no `[damping]`. The demo gives each
-//! board that ζ at its model's first frequency f₁ as Rayleigh damping split between mass and
-//! stiffness (α = ζω₁, β = ζ/ω₁, so ζ(ω) = ζ(ω₁/ω + ω/ω₁)/2 rises for the higher modes, as
+//! 3.2, Eqs. 71–79; erratum 5). The embedded boards carry it in their `[damping]` table;
+//! [`with_damping_ratio`] gives any scenario such a ζ at its model's first frequency f₁ as
+//! Rayleigh damping split between mass and stiffness (α = ζω₁, β = ζ/ω₁, so ζ(ω) = ζ(ω₁/ω + ω/ω₁)/2 rises for the higher modes, as
 //! in real panels; a mass-only damping leaves them so lightly damped that the rig's delayed
 //! derivative feedback destabilises them).
 

@@ -1,0 +1,94 @@
+//! The main job's targets (issue "the rig, the test protocol, GA tuning and the report") on
+//! both embedded boards with their own settings, exactly as `quell demo` runs them: the tuned
+//! PID's free-vibration settling at most 40 % of the uncontrolled one, the sine residual
+//! reduced by at least 60 %, no sample outside a driven patch's rated window, the tuned PID no
+//! worse than the initial PID on the GA objective, and (single board, where the scenario
+//! confirms) the reduced and full nonlinear models agreeing on the tuned settling time within
+//! 10 %. The numbers are the study's own; the targets are the issue's.
+
+use quell_study::job::{
+    JobConfig, MODEL_AGREEMENT_TARGET_PERCENT, SETTLING_RATIO_TARGET, SINE_REDUCTION_TARGET_PERCENT,
+    StudyResult, run_study,
+};
+use quell_study::scenario::{Scenario, embedded};
+
+fn study(name: &str) -> StudyResult {
+    let text = embedded::get(name).expect("embedded scenario");
+    let scenario = Scenario::from_toml_str(text, name).expect("valid scenario");
+    run_study(&scenario, &JobConfig::default(), &|_| {}).expect("the study runs")
+}
+
+fn summary<'a>(r: &'a StudyResult, test: &str, controller: &str) -> &'a quell_study::job::TestSummary {
+    r.tests
+        .iter()
+        .find(|s| s.test == test && s.controller == controller)
+        .unwrap_or_else(|| panic!("no {test}/{controller} run"))
+}
+
+fn assert_targets(r: &StudyResult) {
+    let none = summary(r, "free", "none");
+    let tuned = summary(r, "free", "tuned_pid");
+    let (t_none, t_tuned) = (
+        none.settling_time_s
+            .expect("the uncontrolled decay settles within its record"),
+        tuned.settling_time_s.expect("the tuned PID settles"),
+    );
+    assert!(
+        t_tuned <= SETTLING_RATIO_TARGET * t_none,
+        "{}: tuned settling {t_tuned:.3} s vs uncontrolled {t_none:.3} s",
+        r.scenario
+    );
+    let sine = summary(r, "sine", "tuned_pid");
+    let reduction = sine
+        .reduction
+        .expect("compared with no control")
+        .residual_envelope_reduction_percent;
+    assert!(
+        reduction >= SINE_REDUCTION_TARGET_PERCENT,
+        "{}: sine residual reduced by {reduction:.1} %",
+        r.scenario
+    );
+    for s in &r.tests {
+        assert!(
+            s.within_window,
+            "{}: {} / {} left the window",
+            r.scenario, s.test, s.controller
+        );
+    }
+    let ga = &r.tuning.ga;
+    assert!(
+        ga.objective <= ga.initial_objective,
+        "{}: GA objective {} vs initial {}",
+        r.scenario,
+        ga.objective,
+        ga.initial_objective
+    );
+    assert!(
+        r.checks.iter().all(|c| c.passed),
+        "{}: {:?}",
+        r.scenario,
+        r.checks
+    );
+}
+
+#[test]
+fn single_board_study_meets_its_targets_and_the_full_model_confirms_it() {
+    let r = study("single-board");
+    assert_targets(&r);
+    let c = r
+        .confirmation
+        .as_ref()
+        .expect("the single board confirms on the full model");
+    let diff = c.settling_difference_percent.expect("both models settle");
+    assert!(
+        diff.abs() <= MODEL_AGREEMENT_TARGET_PERCENT,
+        "reduced {:?} s vs full {:?} s",
+        c.reduced_settling_time_s,
+        c.full_settling_time_s
+    );
+}
+
+#[test]
+fn double_board_study_meets_its_targets() {
+    assert_targets(&study("double-board"));
+}
