@@ -206,7 +206,8 @@ fn residual_bars(r: &StudyResult, labels: &Labels) -> Option<Fig> {
     let series: Vec<BarSeries> = labels
         .controllers
         .iter()
-        .map(|(name, _)| {
+        .enumerate()
+        .map(|(k, (name, _))| {
             let values = labels
                 .tests
                 .iter()
@@ -217,7 +218,7 @@ fn residual_bars(r: &StudyResult, labels: &Labels) -> Option<Fig> {
                         .map_or(0.0, |t| 1e3 * t.residual_amplitude_m)
                 })
                 .collect();
-            BarSeries::new(controller_title(name), values)
+            BarSeries::new(controller_title(name), values).with_color(style(k).color)
         })
         .collect();
     if categories.is_empty() || series.is_empty() {
