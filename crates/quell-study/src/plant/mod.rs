@@ -17,6 +17,7 @@
 
 mod error;
 mod modal;
+mod modal_step;
 mod state_space;
 
 pub use error::{ConfigError, PlantError};

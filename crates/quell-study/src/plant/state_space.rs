@@ -3,24 +3,19 @@
 //! as the DAQ's analog outputs (and the amplifiers following them) hold them over a sample.
 //! Optional substeps h = T/n only change where the state is checked for finiteness (an LTI
 //! model gives the same samples either way); they exist so a substep size from a scenario is
-//! validated the same way for every plant.
+//! validated the same way for every plant. The per-sample arithmetic (per-mode 2 × 2 blocks
+//! for a modal model) lives in the sibling `modal_step`.
 
-use nalgebra::{DMatrix, DVector};
 use quell_control::lti::{Discretization, StateSpace};
 
+use super::modal_step::StepKernel;
 use super::{ConfigError, Plant, PlantChannels, PlantError};
 
 /// A continuous LTI model sampled exactly (ZOH) at the DAQ rate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSpacePlant {
-    ad: DMatrix<f64>,
-    bd: DMatrix<f64>,
-    c: DMatrix<f64>,
-    d: DMatrix<f64>,
-    x: DVector<f64>,
-    scratch: DVector<f64>,
-    u: DVector<f64>,
-    y: DVector<f64>,
+    kernel: StepKernel,
+    y: Vec<f64>,
     sample_time_s: f64,
     substeps: usize,
     steps: u64,
@@ -52,16 +47,9 @@ impl StateSpacePlant {
             "1 laser + sensors",
         )?;
         let discrete = model.c2d(t / substeps as f64, Discretization::Zoh)?;
-        let n = model.n_states();
         Ok(Self {
-            ad: discrete.a().clone(),
-            bd: discrete.b().clone(),
-            c: model.c().clone(),
-            d: model.d().clone(),
-            x: DVector::zeros(n),
-            scratch: DVector::zeros(n),
-            u: DVector::zeros(model.n_inputs()),
-            y: DVector::zeros(model.n_outputs()),
+            kernel: StepKernel::new(discrete.a(), discrete.b(), model.c(), model.d()),
+            y: vec![0.0; model.n_outputs()],
             sample_time_s: t,
             substeps,
             steps: 0,
@@ -71,13 +59,21 @@ impl StateSpacePlant {
 
     /// Sets the state (e.g. an initial deflection) without changing the time.
     pub fn set_state(&mut self, x: &[f64]) {
-        assert_eq!(x.len(), self.x.len(), "state dimension");
-        self.x.copy_from_slice(x);
+        let state = self.kernel.state_mut();
+        assert_eq!(x.len(), state.len(), "state dimension");
+        state.copy_from_slice(x);
     }
 
     /// The current state.
     pub fn state(&self) -> &[f64] {
-        self.x.as_slice()
+        self.kernel.state()
+    }
+
+    /// Whether the discrete transition A_d couples only the state pairs (i, i + n/2) (exactly:
+    /// every other entry is 0), as for a modal model with states [η; η̇]; the step then runs
+    /// per mode on 2 × 2 blocks instead of a dense product.
+    pub fn is_block_modal(&self) -> bool {
+        self.kernel.is_block_modal()
     }
 
     /// Substeps per sample.
@@ -124,7 +120,7 @@ impl Plant for StateSpacePlant {
     }
 
     fn reset(&mut self) {
-        self.x.fill(0.0);
+        self.kernel.state_mut().fill(0.0);
         self.steps = 0;
     }
 
@@ -133,14 +129,14 @@ impl Plant for StateSpacePlant {
     }
 
     fn step(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), PlantError> {
-        assert_eq!(inputs.len(), self.u.len(), "plant inputs");
+        assert_eq!(inputs.len(), self.kernel.n_inputs(), "plant inputs");
         assert_eq!(outputs.len(), self.y.len(), "plant outputs");
-        self.u.copy_from_slice(inputs);
+        self.kernel.hold(inputs);
         for i in 0..self.substeps {
-            self.scratch.gemv(1.0, &self.ad, &self.x, 0.0);
-            self.scratch.gemv(1.0, &self.bd, &self.u, 1.0);
-            std::mem::swap(&mut self.x, &mut self.scratch);
-            if let Some(&value) = self.x.iter().find(|v| !v.is_finite()) {
+            if self.kernel.advance() {
+                continue;
+            }
+            if let Some(&value) = self.kernel.state().iter().find(|v| !v.is_finite()) {
                 let fraction = (i + 1) as f64 / self.substeps as f64;
                 return Err(PlantError::NonFinite {
                     time_s: (self.steps as f64 + fraction) * self.sample_time_s,
@@ -150,8 +146,7 @@ impl Plant for StateSpacePlant {
             }
         }
         self.steps += 1;
-        self.y.gemv(1.0, &self.c, &self.x, 0.0);
-        self.y.gemv(1.0, &self.d, &self.u, 1.0);
+        self.kernel.outputs(&mut self.y);
         for (k, (&v, out)) in self.y.iter().zip(outputs.iter_mut()).enumerate() {
             if !v.is_finite() {
                 return Err(PlantError::NonFinite {
