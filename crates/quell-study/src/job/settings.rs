@@ -228,7 +228,7 @@ pub(crate) fn resolve(
             phase_margin_deg: tuning.phase_margin_deg,
             filter_ratio: tuning.filter_ratio,
             integral_ratio: tuning.integral_ratio,
-            cap: CrossoverCap::WithinBounds,
+            cap: CrossoverCap::NaturalFrequencyMultiple { ratio: 2.0 },
             bounds: ga.bounds,
         },
         ga,

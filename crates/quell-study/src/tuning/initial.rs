@@ -5,12 +5,22 @@
 //! designed on H(s) by quell-control's tuner for a 60° phase margin at the highest feasible
 //! crossover below a cap.
 //!
+//! The signal. Eq. 67 has unit static gain in the signal the paper's Simulink model reads:
+//! the laser's output volts (0–10 V over 250 mm). The rig's controllers read millimetres, so
+//! the design plant is H(s) divided by the laser's sensitivity (0.04 V/mm): gains per mm are
+//! the paper's gains per volt times 0.04 (the paper's tuned K_d = 0.512 V·s/V is 0.020 V·s/mm;
+//! the GA here finds 0.018 on the single board).
+//!
 //! The cap. On a lightly damped H(s) the phase-margin design is feasible up to any
-//! crossover, with gains growing like (ω_c/ωₙ)², so the cap sets the gains. The default,
-//! [`CrossoverCap::WithinBounds`], takes the largest cap (≤ 10ωₙ, the tuner's own default
-//! range) for which all three gains lie inside the GA's bounds: the initial PID is then a
-//! member of the GA's search space and seeds its population, so "tuned ≤ initial" holds. The
-//! cap is found by a descending scan (20 caps per decade) and 20 bisections in log ω.
+//! crossover, with gains growing like (ω_c/ωₙ)², so the cap sets the gains. The study's
+//! default, [`CrossoverCap::NaturalFrequencyMultiple`] with ratio 2, caps the crossover at
+//! 2ωₙ: the identified H(s) knows only the first mode, and a higher crossover puts loop gain
+//! on the unmodelled second and third modes (7.3 and 14.5 Hz on the single board), where
+//! the rig's delay turns it into a limit cycle (with [`CrossoverCap::WithinBounds`], the
+//! largest cap keeping the gains inside the GA's bounds, the single board's initial PID
+//! saturated the amplifier in a 4 mm oscillation). Either way the cap is lowered, if needed,
+//! until the gains lie inside the bounds, by a descending scan (20 caps per decade) and 20
+//! bisections in log ω.
 
 use quell_control::controller::PidConfig;
 use quell_control::lti::TransferFunction;
@@ -32,8 +42,14 @@ pub enum CrossoverCap {
         /// Highest crossover [rad/s].
         rad_s: f64,
     },
-    /// The largest cap keeping every gain inside the bounds (default).
+    /// The largest cap keeping every gain inside the bounds.
     WithinBounds,
+    /// `ratio` × the identified ωₙ, lowered further if needed to keep the gains inside the
+    /// bounds (the study's default, ratio 2: see the module documentation).
+    NaturalFrequencyMultiple {
+        /// Cap / ωₙ [1].
+        ratio: f64,
+    },
 }
 
 /// Initial-PID settings.
@@ -115,7 +131,13 @@ pub fn initial_pid<P: Plant + Clone>(
     let fs = record.sample_rate_hz;
     let decay = identify_free_decay(&record.measurement_mm[release..], fs, &FreeDecayConfig::default())?;
     let tf = decay.transfer_function();
-    let h = TransferFunction::continuous(tf.num.clone(), tf.den.clone())?;
+    // Eq. 67 has unit static gain in the signal the paper's Simulink model reads, the laser's
+    // output volts; the rig's controllers read millimetres, so the design plant is H(s) in
+    // mm per command volt: the numerator over the laser's sensitivity [V/mm].
+    let laser = &rig.config().laser;
+    let volts_per_mm = (laser.output_high_v - laser.output_low_v) / (1e3 * laser.range_m);
+    let num: Vec<f64> = tf.num.iter().map(|c| c / volts_per_mm).collect();
+    let h = TransferFunction::continuous(num, tf.den.clone())?;
     let wn = decay.natural_frequency_rad_s;
     let (tuning, cap) = design(&h, wn, config)?;
     Ok(InitialPid {
@@ -164,42 +186,54 @@ fn design(h: &TransferFunction, wn: f64, config: &InitialPidConfig) -> Result<(P
             }
             Ok((tune_below(cap)?, cap))
         }
-        CrossoverCap::WithinBounds => {
-            config.bounds.validate(super::SearchScale::Linear)?;
-            let inside = |cap: f64| {
-                tune_below(cap)
-                    .ok()
-                    .filter(|t| config.bounds.contains(&[t.kp, t.ki, t.kd]))
-            };
-            let step = 10f64.powf(1.0 / 20.0);
-            let (mut good, mut bad) = (top, top);
-            let mut found = inside(top);
-            while found.is_none() && good / step > 10.0 * lo {
-                bad = good;
-                good /= step;
-                found = inside(good);
-            }
-            let Some(mut best) = found else {
-                return Err(ConfigError::new(
-                    "tuning.initial.cap",
-                    "within-bounds",
-                    "no crossover cap gives gains inside the bounds",
-                )
-                .into());
-            };
-            if bad > good {
-                for _ in 0..20 {
-                    let mid = (good * bad).sqrt();
-                    match inside(mid) {
-                        Some(t) => {
-                            good = mid;
-                            best = t;
-                        }
-                        None => bad = mid,
-                    }
+        CrossoverCap::NaturalFrequencyMultiple { ratio } => {
+            let ratio = ConfigError::positive("tuning.initial.cap.ratio", ratio)?;
+            within_bounds(config, ratio * wn, lo, &tune_below)
+        }
+        CrossoverCap::WithinBounds => within_bounds(config, top, lo, &tune_below),
+    }
+}
+
+/// The tuning at the largest cap ≤ `top` whose gains lie inside the bounds, and that cap.
+fn within_bounds(
+    config: &InitialPidConfig,
+    top: f64,
+    lo: f64,
+    tune_below: &dyn Fn(f64) -> Result<PidTuning, quell_control::ControlError>,
+) -> Result<(PidTuning, f64), RigError> {
+    config.bounds.validate(super::SearchScale::Linear)?;
+    let inside = |cap: f64| {
+        tune_below(cap)
+            .ok()
+            .filter(|t| config.bounds.contains(&[t.kp, t.ki, t.kd]))
+    };
+    let step = 10f64.powf(1.0 / 20.0);
+    let (mut good, mut bad) = (top, top);
+    let mut found = inside(top);
+    while found.is_none() && good / step > 10.0 * lo {
+        bad = good;
+        good /= step;
+        found = inside(good);
+    }
+    let Some(mut best) = found else {
+        return Err(ConfigError::new(
+            "tuning.initial.cap",
+            "within-bounds",
+            "no crossover cap gives gains inside the bounds",
+        )
+        .into());
+    };
+    if bad > good {
+        for _ in 0..20 {
+            let mid = (good * bad).sqrt();
+            match inside(mid) {
+                Some(t) => {
+                    good = mid;
+                    best = t;
                 }
+                None => bad = mid,
             }
-            Ok((best, good))
         }
     }
+    Ok((best, good))
 }
