@@ -74,7 +74,8 @@ pub enum DynamicsError {
     /// The time integrator's Newton iteration failed in a step.
     #[error(
         "integrator step at t = {time_s:.6e} s did not converge in {iterations} iterations \
-         (force residual {force_residual_n:.3e} N, constraint residual {constraint_residual:.3e})"
+         (force residual {force_residual_n:.3e} N, constraint residual {constraint_residual:.3e}; \
+         largest weighted Newton increment at coordinate {worst_coordinate})"
     )]
     StepNotConverged {
         /// Time at the end of the failing step [s].
@@ -85,6 +86,9 @@ pub enum DynamicsError {
         force_residual_n: f64,
         /// ‖Φ(q)‖₂ at the last iterate.
         constraint_residual: f64,
+        /// Free coordinate with the largest weighted Newton increment in the last iteration:
+        /// where the iteration fails to settle.
+        worst_coordinate: usize,
     },
     /// The state of the time integrator became non-finite.
     #[error("non-finite {quantity} at t = {time_s:.6e} s, coordinate {index}")]

@@ -29,7 +29,6 @@
 //! linearised about the reference and only its patch-voltage inputs are used, the full model
 //! runs with `Drive::load_gain = 0`.
 
-use quell_control::ControlError;
 use quell_dynamics::integrator::StepNewtonConfig;
 use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
@@ -454,29 +453,28 @@ impl MechanicalSystem for Damped<'_> {
     }
 }
 
-/// A failed step as the plant reports it: a non-finite state names its quantity, anything else
-/// is the integrator's Newton iteration not converging.
-fn step_error(e: DynamicsError, time_s: f64) -> PlantError {
+/// A failed step as the plant reports it, with the coordinate named on the mesh.
+fn step_error(model: &Model, e: DynamicsError, time_s: f64) -> PlantError {
     match e {
         DynamicsError::NonFiniteState { quantity, index, .. } => PlantError::NonFinite {
             time_s,
-            channel: format!("full-model {quantity} (coordinate {index})"),
+            channel: format!(
+                "full-model {quantity} at {}",
+                model.describe_free_coordinate(index)
+            ),
             value: f64::NAN,
         },
-        DynamicsError::StepNotConverged {
-            iterations,
-            force_residual_n,
-            ..
-        } => PlantError::Model(ControlError::NoConvergence {
-            solver: "the generalized-α step of the full FE model (last value: force residual [N])",
-            iterations,
-            last_change: force_residual_n,
-        }),
-        _ => PlantError::Model(ControlError::NoConvergence {
-            solver: "the generalized-α step of the full FE model (its linear solve failed)",
-            iterations: 0,
-            last_change: f64::NAN,
-        }),
+        DynamicsError::StepNotConverged { worst_coordinate, .. } => PlantError::Diverged {
+            time_s,
+            detail: format!(
+                "{e}; the coordinate is {}",
+                model.describe_free_coordinate(worst_coordinate)
+            ),
+        },
+        other => PlantError::Diverged {
+            time_s,
+            detail: other.to_string(),
+        },
     }
 }
 
@@ -516,7 +514,7 @@ impl Plant for FullFePlant<'_> {
         let t_end = (self.steps + 1) as f64 * self.sample_time_s;
         self.integrator
             .step_by(&system, &mut self.state, self.sample_time_s)
-            .map_err(|e| step_error(e, t_end))?;
+            .map_err(|e| step_error(self.model, e, t_end))?;
         self.steps += 1;
         for (k, (y, y0)) in self.absolute_outputs().iter().zip(&self.rest_outputs).enumerate() {
             let v = y - y0;

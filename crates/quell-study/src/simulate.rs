@@ -62,6 +62,31 @@ pub enum SimulationError {
     /// The solvers failed.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// The time integration diverged at `time_s`: the solver's message with the coordinate
+    /// named on the mesh.
+    #[error("{failure}; the coordinate is {coordinate}")]
+    Diverged {
+        /// The integrator's error.
+        failure: DynamicsError,
+        /// The coordinate it names, as panel, node, position, vector and component.
+        coordinate: String,
+    },
+}
+
+/// A failed step with its coordinate named on `model`'s mesh.
+fn diverged(model: &Model, e: DynamicsError) -> SimulationError {
+    let index = match &e {
+        DynamicsError::StepNotConverged { worst_coordinate, .. } => Some(*worst_coordinate),
+        DynamicsError::NonFiniteState { index, .. } => Some(*index),
+        _ => None,
+    };
+    match index.filter(|&i| i < model.free_dof()) {
+        Some(i) => SimulationError::Diverged {
+            failure: e,
+            coordinate: model.describe_free_coordinate(i),
+        },
+        None => SimulationError::Dynamics(e),
+    }
 }
 
 /// The recorded response.
@@ -139,7 +164,9 @@ pub fn simulate(
     };
     record(model, &drive, &state, &sensors, &mut history);
     for k in 0..steps {
-        let report = integrator.step(&drive, &mut state)?;
+        let report = integrator
+            .step(&drive, &mut state)
+            .map_err(|e| diverged(model, e))?;
         history.newton_iterations += report.newton_iterations;
         history.max_constraint_residual = history.max_constraint_residual.max(report.constraint_residual);
         record(model, &drive, &state, &sensors, &mut history);

@@ -12,11 +12,10 @@ use quell_study::simulate::{InitialCondition, SimulationSettings, simulate};
 /// decay must show it (tolerance 3 %, as required).
 #[test]
 fn identified_damping_ratio_equals_configured_one() {
-    let source = format!(
-        "{}\n[damping]\nkind = \"rayleigh\"\nzeta = 0.023\nfrequency_hz = 2.3605\n",
-        embedded::get("single-board").unwrap()
-    );
-    let scenario = Scenario::from_toml_str(&source, "single-board+damping").unwrap();
+    // The embedded board carries the paper's ζ in its own `[damping]` table.
+    let source = embedded::get("single-board").unwrap();
+    assert!(source.contains("zeta = 0.023") && source.contains("frequency_hz = 2.3605"));
+    let scenario = Scenario::from_toml_str(source, "single-board").unwrap();
     let built = build_model(&scenario).unwrap();
     let settings = SimulationSettings {
         duration_s: 4.0,

@@ -2,9 +2,9 @@
 //! both embedded boards with their own settings, exactly as `quell demo` runs them: the tuned
 //! PID's free-vibration settling at most 40 % of the uncontrolled one, the sine residual
 //! reduced by at least 60 %, no sample outside a driven patch's rated window, the tuned PID no
-//! worse than the initial PID on the GA objective, and (single board, where the scenario
-//! confirms) the reduced and full nonlinear models agreeing on the tuned settling time within
-//! 10 %. The numbers are the study's own; the targets are the issue's.
+//! worse than the initial PID on the GA objective, and the reduced and full nonlinear models
+//! agreeing on the tuned PID's settling time within 10 %. The numbers are the study's own; the
+//! targets are the issue's.
 
 use quell_study::job::{
     JobConfig, MODEL_AGREEMENT_TARGET_PERCENT, SETTLING_RATIO_TARGET, SINE_REDUCTION_TARGET_PERCENT,
@@ -71,24 +71,31 @@ fn assert_targets(r: &StudyResult) {
     );
 }
 
-#[test]
-fn single_board_study_meets_its_targets_and_the_full_model_confirms_it() {
-    let r = study("single-board");
-    assert_targets(&r);
+fn assert_confirmed(r: &StudyResult) {
     let c = r
         .confirmation
         .as_ref()
-        .expect("the single board confirms on the full model");
+        .expect("the study confirms on the full model");
     let diff = c.settling_difference_percent.expect("both models settle");
     assert!(
         diff.abs() <= MODEL_AGREEMENT_TARGET_PERCENT,
-        "reduced {:?} s vs full {:?} s",
+        "{}: reduced {:?} s vs full {:?} s",
+        r.scenario,
         c.reduced_settling_time_s,
         c.full_settling_time_s
     );
 }
 
 #[test]
-fn double_board_study_meets_its_targets() {
-    assert_targets(&study("double-board"));
+fn single_board_study_meets_its_targets_and_the_full_model_confirms_it() {
+    let r = study("single-board");
+    assert_targets(&r);
+    assert_confirmed(&r);
+}
+
+#[test]
+fn double_board_study_meets_its_targets_and_the_full_model_confirms_it() {
+    let r = study("double-board");
+    assert_targets(&r);
+    assert_confirmed(&r);
 }

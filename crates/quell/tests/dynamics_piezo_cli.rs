@@ -169,3 +169,26 @@ fn divergence_is_a_numerical_failure_naming_the_time() {
         &["t ="],
     );
 }
+
+/// A 2 kN tip load suddenly applied to the 1 mm board with 10 ms steps: Newton cannot follow
+/// (the step is far outside the elastic range), so the run fails numerically (exit 3) and the
+/// message names the time and the coordinate on the mesh where the iteration does not settle.
+#[test]
+fn divergence_names_the_time_and_the_coordinate() {
+    let path = single_board_with(
+        "[[loads]]\nkind = \"point-force\"\npanel = \"board\"\nat_m = [0.66, 0.24]\nforce_n = [0.0, 0.0, -2000.0]\n",
+        "diverge.toml",
+    );
+    assert_exit(
+        &[
+            "simulate",
+            path.to_str().unwrap(),
+            "--duration",
+            "0.2",
+            "--dt",
+            "0.01",
+        ],
+        3,
+        &["t = ", "panel 'board', node (", "free coordinate"],
+    );
+}

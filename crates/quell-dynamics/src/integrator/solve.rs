@@ -118,6 +118,7 @@ impl StepSolver {
         };
         let mut refactor = false;
         let mut previous_norm: Option<f64> = None;
+        let mut worst_coordinate = 0;
         for k in 1..=self.config.max_iterations {
             report.iterations = k;
             let varying_phi_q;
@@ -167,6 +168,7 @@ impl StepSolver {
             check(t, "position", &x.q)?;
             check(t, "velocity", &x.v)?;
             let norm = weighted_rms(&rhs[..n], &weights);
+            worst_coordinate = largest_weighted(&rhs[..n], &weights);
             let (theta, eta) = match previous_norm {
                 Some(prev) if prev > 0.0 => {
                     let theta = norm / prev;
@@ -214,6 +216,7 @@ impl StepSolver {
             iterations: report.iterations,
             force_residual_n: report.force_residual_n,
             constraint_residual: report.constraint_residual,
+            worst_coordinate,
         })
     }
 }
@@ -315,6 +318,16 @@ fn iteration_matrix<S: MechanicalSystem + ?Sized>(
         a = add_scaled(&a, &h, 1.0 / bp);
     }
     saddle_point(&a, g)
+}
+
+/// The index i of the largest |x_i / w_i| (0 if empty).
+fn largest_weighted(x: &[f64], w: &[f64]) -> usize {
+    x.iter()
+        .zip(w)
+        .map(|(xi, wi)| (xi / wi).abs())
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |(i, _)| i)
 }
 
 /// rms(x_i / w_i).

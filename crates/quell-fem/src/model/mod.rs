@@ -5,6 +5,7 @@
 //! Vectors named `q` are free coordinates (length [`Model::dof`]); `full` vectors hold all 12 per
 //! node, with fixed coordinates at their reference values.
 
+mod describe;
 mod joints;
 mod pattern;
 mod system;

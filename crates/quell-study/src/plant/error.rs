@@ -73,4 +73,12 @@ pub enum PlantError {
         /// The value found.
         value: f64,
     },
+    /// The full model's time step did not converge.
+    #[error("the full model's step to t = {time_s} s did not converge: {detail}")]
+    Diverged {
+        /// End of the failing step [s].
+        time_s: f64,
+        /// The integrator's message and the coordinate it names.
+        detail: String,
+    },
 }

@@ -203,7 +203,7 @@
 //! | `modes` | integer | 10 | ≥ 1; modes kept in the reduced model |
 //! | `static_correction` | bool | false | residual flexibility of the dropped modes |
 //! | `substep_s` | float, s | one step per DAQ sample | > 0 and divides 1/`rig.daq.sample_rate_hz` |
-//! | `rho_inf` | float | 0.9 | in [0, 1]; generalized-α of the full model |
+//! | `rho_inf` | float | 0.6 | in [0, 1]; generalized-α of the full model on the rig (see `PlantSettings::rho_inf`) |
 //!
 //! ### `[[controllers]]` (laws run in every test besides `none`, `initial_pid`, `tuned_pid`)
 //! | key | type, unit | default | rule |

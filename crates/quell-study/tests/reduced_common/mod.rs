@@ -21,13 +21,24 @@ pub fn tip_force(force_n: f64) -> String {
     )
 }
 
-/// The embedded single board with its mesh replaced by `elements` and `extra` TOML appended.
+/// The embedded single board without its `[damping]` table (each test sets its own), its
+/// mesh replaced by `elements` and `extra` TOML appended.
 pub fn single_board(elements: [usize; 2], extra: &str) -> Scenario {
-    let source = embedded::get("single-board").expect("embedded scenario");
+    let source = without_damping(embedded::get("single-board").expect("embedded scenario"));
     let mesh = format!("elements = [{}, {}]", elements[0], elements[1]);
     let edited = source.replacen("elements = [8, 6]", &mesh, 1) + extra;
     assert!(edited.contains(&mesh), "the mesh line was not found");
     Scenario::from_toml_str(&edited, "single-board (edited)").expect("valid scenario")
+}
+
+/// `toml` without its `[damping]` table (up to the next table header).
+fn without_damping(toml: &str) -> String {
+    let Some(start) = toml.find("\n[damping]\n") else {
+        return toml.to_owned();
+    };
+    let rest = &toml[start + 1..];
+    let end = rest[1..].find("\n[").map_or(rest.len(), |i| i + 2);
+    format!("{}{}", &toml[..start + 1], &rest[end..])
 }
 
 /// The built model of [`single_board`].

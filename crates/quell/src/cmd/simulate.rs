@@ -101,7 +101,7 @@ pub fn run(args: Args) -> Outcome {
     };
     let history = simulate(model, &built.patches, &settings, &progress).map_err(|e| match e {
         SimulationError::InvalidSetting { .. } => Failure::input(e),
-        SimulationError::Dynamics(_) => Failure::numerical(e),
+        SimulationError::Dynamics(_) | SimulationError::Diverged { .. } => Failure::numerical(e),
     })?;
     bar.finish_and_clear();
     if let Some(path) = &args.csv {

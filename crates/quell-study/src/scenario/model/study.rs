@@ -144,7 +144,14 @@ pub struct PlantSettings {
     pub static_correction: bool,
     /// Integration step [s], dividing the DAQ sample time; `None`: one step per sample.
     pub substep_s: Option<f64>,
-    /// Spectral radius of generalized-α for the full model (default 0.9).
+    /// Spectral radius of generalized-α for the full model on the rig (default 0.6). Lower
+    /// than the simulator's 0.9: every DAQ sample the noisy control command steps the
+    /// patches' in-plane forces, which rings the membrane modes (far above the 500 Hz
+    /// Nyquist frequency); at 0.9 they decay by only 10 % per step and the predictor misses
+    /// by millimetres in the membrane coordinates, so the double board's full model needed
+    /// several refactorizations per sample (> 12 min for its 22 s free test); at 0.6 it runs
+    /// the test in about a minute and agrees with the reduced model to 0.9 %. Below 80 Hz
+    /// (ωh ≤ 0.5) the numerical damping it adds stays small against the modes' own ζ.
     pub rho_inf: f64,
 }
 
@@ -154,7 +161,7 @@ impl Default for PlantSettings {
             modes: 10,
             static_correction: false,
             substep_s: None,
-            rho_inf: 0.9,
+            rho_inf: 0.6,
         }
     }
 }
