@@ -161,26 +161,34 @@ pub fn tangent(
         let n = &p.derivatives;
         for c in 0..3 {
             for cc in c..3 {
-                // HD[k][j] = w Σ_l H[(k,c),(l,cc)] N_l[j]
+                // HD[k][j] = w Σ_l H[(k,c),(l,cc)] N_l[j]. Loops are ordered so that the
+                // sum over the short index runs in registers and j fills whole SIMD lanes.
+                let hv: [[f64; SLOT_COUNT]; SLOT_COUNT] =
+                    std::array::from_fn(|kk| std::array::from_fn(|l| p.weight_m2 * h[kk][l][c][cc]));
                 let mut hd = [[0.0; SHAPE_COUNT]; SLOT_COUNT];
-                for (kk, hdk) in hd.iter_mut().enumerate() {
-                    for (l, nl) in n.iter().enumerate() {
-                        let hv = p.weight_m2 * h[kk][l][c][cc];
-                        for j in 0..SHAPE_COUNT {
-                            hdk[j] = hv.mul_add(nl[j], hdk[j]);
+                for (hdk, hvk) in hd.iter_mut().zip(&hv) {
+                    for (j, out) in hdk.iter_mut().enumerate() {
+                        let mut s = 0.0;
+                        for (l, nl) in n.iter().enumerate() {
+                            s = hvk[l].mul_add(nl[j], s);
                         }
+                        *out = s;
                     }
                 }
                 let blk = &mut blocks[c][cc];
-                // A diagonal component block (c = c′) is symmetric: its upper triangle suffices.
                 for i in 0..SHAPE_COUNT {
-                    let first = if c == cc { i } else { 0 };
+                    // A diagonal component block (c = c′) is symmetric: its upper triangle
+                    // suffices, from the 4-aligned column at or left of the diagonal (the few
+                    // entries below it are never read).
+                    let first = if c == cc { i & !3 } else { 0 };
+                    let nk: [f64; SLOT_COUNT] = std::array::from_fn(|kk| n[kk][i]);
                     let row = &mut blk[i];
-                    for (kk, hdk) in hd.iter().enumerate() {
-                        let nki = n[kk][i];
-                        for j in first..SHAPE_COUNT {
-                            row[j] = nki.mul_add(hdk[j], row[j]);
+                    for j in first..SHAPE_COUNT {
+                        let mut s = row[j];
+                        for (kk, hdk) in hd.iter().enumerate() {
+                            s = nk[kk].mul_add(hdk[j], s);
                         }
+                        row[j] = s;
                     }
                 }
             }
