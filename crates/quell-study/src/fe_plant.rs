@@ -41,7 +41,7 @@ use quell_fem::piezo::{Patch, Role, sensor_voltage};
 
 use crate::analysis::static_config;
 use crate::build::BuiltModel;
-use crate::plant::{ConfigError, Plant, PlantChannels, PlantError, StateSpacePlant};
+use crate::plant::{ConfigError, Plant, PlantChannels, PlantError, StateSpacePlant, substep_count};
 use crate::reduced::{ReducedError, ReducedModel};
 
 /// Why an FE plant could not be built.
@@ -290,22 +290,6 @@ impl<'a> FullFePlant<'a> {
             .chain(self.sensors.iter().map(|p| sensor_voltage(self.model, q, p)))
             .collect()
     }
-}
-
-/// n = T/h if h divides T (to 1e-9 relative), else an error naming `plant.substep_s`.
-fn substep_count(t: f64, substep_s: Option<f64>) -> Result<usize, ConfigError> {
-    let Some(h) = substep_s else { return Ok(1) };
-    let h = ConfigError::positive("plant.substep_s", h)?;
-    let ratio = t / h;
-    let n = ratio.round();
-    if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
-        return Err(ConfigError::new(
-            "plant.substep_s",
-            h,
-            format!("must divide the sample time {t} s into a whole number of substeps"),
-        ));
-    }
-    Ok(n as usize)
 }
 
 /// The static equilibrium with every channel at `volts` (reached in `load_steps` equal

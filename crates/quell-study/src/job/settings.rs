@@ -13,10 +13,8 @@ use super::JobError;
 use super::plants::RigModel;
 use crate::plant::ConfigError;
 use crate::protocol::TestKind;
-use crate::rig::{
-    AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig,
-};
-use crate::scenario::{AmplifierSettings, ControlLaw, FeedbackSetting, Scenario, TestSetting};
+use crate::rig::{ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig};
+use crate::scenario::{ControlLaw, FeedbackSetting, Scenario, TestSetting};
 use crate::tuning::{CrossoverCap, GaConfig, InitialPidConfig};
 
 /// Overrides of the scenario's study settings by the caller (e.g. the demo's time budget).
@@ -70,17 +68,6 @@ fn settling_estimate(f_hz: f64, zeta: f64) -> f64 {
         (1.0 / SETTLING_FRACTION).ln() / (zeta * TAU * f_hz)
     } else {
         60.0 / f_hz
-    }
-}
-
-fn amplifier(a: &AmplifierSettings, patch_capacitance_f: f64) -> AmplifierConfig {
-    AmplifierConfig {
-        gain_v_per_v: a.gain_v_per_v,
-        bias_v: a.bias_v,
-        min_output_v: a.min_output_v,
-        max_output_v: a.max_output_v,
-        power_limit_w: a.power_limit_w,
-        load_capacitance_f: a.load_capacitance_f.unwrap_or(patch_capacitance_f),
     }
 }
 
@@ -159,14 +146,13 @@ pub(crate) fn resolve(
             measuring_resistance_ohm: r.mfc_measuring_resistance_ohm,
         },
         daq: DaqConfig { ..r.daq },
-        amplifier: amplifier(
-            &r.amplifier,
-            capacitance(model, Role::Actuator, None).unwrap_or(4.7e-9),
-        ),
+        amplifier: r
+            .amplifier
+            .config(capacitance(model, Role::Actuator, None).unwrap_or(4.7e-9)),
         exciter: ExciterConfig {
             drive_v: r.exciter_drive_v,
             frequency_hz: f1,
-            amplifier: amplifier(&r.exciter_amplifier, exciter_c),
+            amplifier: r.exciter_amplifier.config(exciter_c),
         },
         feedback: Feedback::Laser,
         actuator_polarity: r

@@ -23,6 +23,7 @@ mod state_space;
 pub use error::{ConfigError, PlantError};
 pub use modal::{ModalModel, ModeSpec};
 pub use state_space::StateSpacePlant;
+pub(crate) use state_space::substep_count;
 
 /// Names of a plant's channels; their counts fix the input and output layout.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -83,7 +83,7 @@ impl StateSpacePlant {
 }
 
 /// n = T/h if h divides T (to 1e-9 relative), else an error naming `plant.substep_s`.
-fn substep_count(t: f64, substep_s: Option<f64>) -> Result<usize, ConfigError> {
+pub(crate) fn substep_count(t: f64, substep_s: Option<f64>) -> Result<usize, ConfigError> {
     let Some(h) = substep_s else { return Ok(1) };
     let h = ConfigError::positive("plant.substep_s", h)?;
     let ratio = t / h;

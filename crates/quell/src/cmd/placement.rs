@@ -9,12 +9,13 @@ use std::fmt::Write as _;
 
 use anyhow::{Context, anyhow};
 use quell_fem::piezo::Patch;
-use quell_report::{FieldFigure, Figure, FigureSize, Overlay, OverlayShape, PlaneExtent, render_svg};
+use quell_report::{Figure, Overlay, OverlayShape, render_svg};
 use quell_study::analysis::solve_modes;
 use quell_study::build::build_model;
 use quell_study::placement::{PanelDensity, Placement, PlacementConfig, PlacementError, place_patches};
 
 use crate::exit::{Failure, Outcome};
+use crate::study_report::density_figure;
 
 /// Arguments of `quell placement`.
 #[derive(Debug, clap::Args)]
@@ -298,23 +299,12 @@ fn figure(scenario: &str, p: &Placement, patches: &[Patch]) -> Figure {
         label: c.rank.to_string(),
         shape: polygon_mm(&c.footprint_m),
     }));
-    Figure::Field(FieldFigure {
-        title: format!(
+    Figure::Field(density_figure(
+        format!(
             "{scenario} ({}), mode {} at {:.3} Hz: best {} positions",
             m.name, p.mode, p.frequency_hz, p.patch_kind
         ),
-        x_label: "x (mm)".into(),
-        y_label: "y (mm)".into(),
-        colorbar_label: "Strain-energy density (J/m²)".into(),
-        nx: m.nx,
-        ny: m.ny,
-        values: m.density_j_m2.clone(),
-        extent: PlaneExtent::from_size(1e3 * m.length_m, 1e3 * m.width_m),
+        m,
         overlays,
-        size: FigureSize {
-            width_px: 1000,
-            height_px: 640,
-        },
-        ..Default::default()
-    })
+    ))
 }

@@ -12,6 +12,7 @@ mod series;
 mod tables;
 mod time_figures;
 
+pub use model_figures::density_figure;
 pub use names::Labels;
 
 use std::time::Instant;

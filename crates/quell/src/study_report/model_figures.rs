@@ -7,6 +7,7 @@ use quell_report::{
     SeriesStyle,
 };
 use quell_study::job::{PatchOutline, StudyResult};
+use quell_study::placement::PanelDensity;
 use quell_study::tuning::{GenerationStats, Objective};
 
 use super::Fig;
@@ -95,27 +96,37 @@ fn outlines(patches: &[PatchOutline], panel: usize) -> Vec<Overlay> {
         .collect()
 }
 
+/// The strain-energy density map of one panel in mm, with `overlays` (shared with
+/// `quell placement`).
+pub fn density_figure(title: String, m: &PanelDensity, overlays: Vec<Overlay>) -> FieldFigure {
+    FieldFigure {
+        title,
+        x_label: "x (mm)".into(),
+        y_label: "y (mm)".into(),
+        colorbar_label: "Strain-energy density (J/m²)".into(),
+        nx: m.nx,
+        ny: m.ny,
+        values: m.density_j_m2.clone(),
+        extent: PlaneExtent::from_size(1e3 * m.length_m, 1e3 * m.width_m),
+        overlays,
+        size: FigureSize {
+            width_px: 1000,
+            height_px: 640,
+        },
+        ..FieldFigure::default()
+    }
+}
+
 fn strain_energy(r: &StudyResult) -> Vec<Fig> {
     let f1 = r.modes_hz.first().copied().unwrap_or(f64::NAN);
     r.strain_energy
         .iter()
         .map(|m| {
-            let fig = FieldFigure {
-                title: format!("Mode 1 ({f1:.3} Hz) strain-energy density, panel {}", m.name),
-                x_label: "x (mm)".into(),
-                y_label: "y (mm)".into(),
-                colorbar_label: "Strain-energy density (J/m²)".into(),
-                nx: m.nx,
-                ny: m.ny,
-                values: m.density_j_m2.clone(),
-                extent: PlaneExtent::from_size(1e3 * m.length_m, 1e3 * m.width_m),
-                overlays: outlines(&r.patches, m.panel),
-                size: FigureSize {
-                    width_px: 1000,
-                    height_px: 640,
-                },
-                ..FieldFigure::default()
-            };
+            let fig = density_figure(
+                format!("Mode 1 ({f1:.3} Hz) strain-energy density, panel {}", m.name),
+                m,
+                outlines(&r.patches, m.panel),
+            );
             let name = if r.strain_energy.len() > 1 {
                 format!("strain_energy_{}", sanitise(&m.name))
             } else {

@@ -5,7 +5,7 @@
 //! (first frequency, patch capacitances, settling-time estimate) are `None` here and resolved
 //! by the study job from the built model, as documented on each field.
 
-use crate::rig::{DaqConfig, LaserConfig};
+use crate::rig::{AmplifierConfig, DaqConfig, LaserConfig};
 use crate::tuning::GaConfig;
 
 /// All study settings (every table optional).
@@ -65,6 +65,21 @@ pub struct AmplifierSettings {
     pub power_limit_w: f64,
     /// Driven capacitance [F]; `None`: the driven patch's capacitance.
     pub load_capacitance_f: Option<f64>,
+}
+
+impl AmplifierSettings {
+    /// The rig's amplifier model, driving `patch_capacitance_f` [F] unless the settings fix
+    /// the load capacitance.
+    pub fn config(&self, patch_capacitance_f: f64) -> AmplifierConfig {
+        AmplifierConfig {
+            gain_v_per_v: self.gain_v_per_v,
+            bias_v: self.bias_v,
+            min_output_v: self.min_output_v,
+            max_output_v: self.max_output_v,
+            power_limit_w: self.power_limit_w,
+            load_capacitance_f: self.load_capacitance_f.unwrap_or(patch_capacitance_f),
+        }
+    }
 }
 
 impl Default for AmplifierSettings {

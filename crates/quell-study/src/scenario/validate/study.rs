@@ -7,7 +7,7 @@
 
 use super::Checker;
 use crate::plant::ConfigError;
-use crate::rig::{AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig};
+use crate::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig};
 use crate::scenario::error::{Problem, ScenarioError, number, numbers, string};
 use crate::scenario::model::{
     AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, Patch, PatchRole, PlantSettings,
@@ -74,7 +74,8 @@ pub(super) fn rig(
     let daq = daq(r.daq.unwrap_or_default());
     daq.validate().map_err(|e| c.setting(e))?;
     let amplifier = amplifier_settings(r.amplifier.unwrap_or_default());
-    amplifier_config(&amplifier)
+    amplifier
+        .config(PLACEHOLDER_CAPACITANCE_F)
         .validate("rig.amplifier")
         .map_err(|e| c.setting(e))?;
     let exciter = r.exciter.unwrap_or_default();
@@ -82,7 +83,7 @@ pub(super) fn rig(
     let exciter_config = ExciterConfig {
         drive_v: exciter.drive_v.unwrap_or(d.exciter_drive_v),
         frequency_hz: exciter.frequency_hz.unwrap_or(1.0),
-        amplifier: amplifier_config(&exciter_amplifier),
+        amplifier: exciter_amplifier.config(PLACEHOLDER_CAPACITANCE_F),
     };
     exciter_config
         .validate(daq.sample_rate_hz)
@@ -185,18 +186,6 @@ fn amplifier_settings(r: RawAmplifier) -> AmplifierSettings {
         max_output_v: r.max_output_v.unwrap_or(d.max_output_v),
         power_limit_w: r.power_limit_w.unwrap_or(d.power_limit_w),
         load_capacitance_f: r.load_capacitance_f,
-    }
-}
-
-/// The rig's amplifier settings, with a placeholder capacitance where the patch's is used.
-fn amplifier_config(a: &AmplifierSettings) -> AmplifierConfig {
-    AmplifierConfig {
-        gain_v_per_v: a.gain_v_per_v,
-        bias_v: a.bias_v,
-        min_output_v: a.min_output_v,
-        max_output_v: a.max_output_v,
-        power_limit_w: a.power_limit_w,
-        load_capacitance_f: a.load_capacitance_f.unwrap_or(PLACEHOLDER_CAPACITANCE_F),
     }
 }
 
