@@ -15,7 +15,6 @@
 mod checks;
 mod confirm;
 mod error;
-mod paper;
 mod plants;
 mod progress;
 mod result;
@@ -25,7 +24,6 @@ mod shapes;
 
 pub use checks::{MODEL_AGREEMENT_TARGET_PERCENT, SETTLING_RATIO_TARGET, SINE_REDUCTION_TARGET_PERCENT};
 pub use error::JobError;
-pub use paper::{measured_damping_ratio, with_damping_ratio};
 pub use plants::{DAMPED_MODES, MAX_DAMPING_RATE_PER_STEP};
 pub use progress::{Progress, ProgressFn, Stage};
 pub use result::{
