@@ -154,6 +154,10 @@ impl<S: MechanicalSystem> MechanicalSystem for RayleighDamped<'_, S> {
         self.system.mass_matrix()
     }
 
+    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        self.system.mass_mul_add(x, alpha, y)
+    }
+
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
         self.system.force_residual(q, v, t, out);
         mul_add(&self.damping, v, 1.0, out);

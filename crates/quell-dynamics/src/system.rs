@@ -81,6 +81,12 @@ pub trait Coordinates {
 pub trait MechanicalSystem: Coordinates + Sync {
     /// The constant, symmetric mass matrix M (n × n).
     fn mass_matrix(&self) -> &SparseMatrix;
+    /// `y += alpha · M x`. The default multiplies by [`mass_matrix`](Self::mass_matrix); a
+    /// system may override it with a faster product of the same matrix (the integrator forms
+    /// M q̈ at every iteration).
+    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        crate::sparse::mul_add(self.mass_matrix(), x, alpha, y)
+    }
     /// Writes `f(q, v, t) = f_int(q) + f_damp(q, v) − f_app(q, t)` (length n) into `out` [N].
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]);
     /// `w.stiffness·∂f/∂q + w.damping·∂f/∂v + w.mass·M` at (q, v, t), n × n, without the

@@ -3,6 +3,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use quell_dynamics::{MatrixWeights, StaticSystem};
 use quell_fem::Model;
+use quell_fem::batch;
 use quell_fem::element::{self, ELEMENT_DOF, TangentScratch};
 use quell_fem::laminate::{Elasticity, Material};
 use quell_fem::spec::{Edge, ModelSpec, PanelSpec, SupportKind, SupportSpec};
@@ -63,6 +64,31 @@ fn benches(c: &mut Criterion) {
                 black_box(&el.points),
                 &mesh.sections,
                 black_box(&q_e),
+                &[],
+                &mut f,
+            )
+        })
+    });
+    c.bench_function("element_force_batched", |b| {
+        b.iter(|| {
+            batch::internal_force(
+                black_box(&el.rule),
+                &mesh.sections,
+                black_box(&q_e),
+                None,
+                &[],
+                &mut f,
+            )
+        })
+    });
+    let v_e: [f64; ELEMENT_DOF] = std::array::from_fn(|k| 1e-2 * (k as f64 * 0.71).cos());
+    c.bench_function("element_force_and_kelvin_voigt_batched", |b| {
+        b.iter(|| {
+            batch::internal_force(
+                black_box(&el.rule),
+                &mesh.sections,
+                black_box(&q_e),
+                Some((black_box(&v_e), 1e-3)),
                 &[],
                 &mut f,
             )

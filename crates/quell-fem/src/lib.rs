@@ -8,6 +8,7 @@
 // index loops state that structure more plainly than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod batch;
 pub mod element;
 pub mod error;
 pub mod kernel;

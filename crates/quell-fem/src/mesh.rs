@@ -7,6 +7,7 @@
 //! coordinates [r, r_x, r_y, r_xy] start at 12 × index (Eq. 9). In the reference configuration
 //! r = origin + x·x_axis + y·y_axis, r_x = x_axis, r_y = y_axis, r_xy = 0.
 
+use crate::batch::{ElementRule, TensorBlock};
 use crate::element::QuadPoint;
 use crate::error::FemError;
 use crate::laminate::Section;
@@ -102,6 +103,8 @@ pub struct ElementMesh {
     pub size_m: [f64; 2],
     /// Quadrature points (base rule first, then overlays).
     pub points: Vec<QuadPoint>,
+    /// The same points as the residual kernels use them ([`crate::batch`]).
+    pub rule: ElementRule,
 }
 
 /// The mesh of a whole model.
@@ -204,6 +207,8 @@ fn add_panel(mesh: &mut Mesh, p: &PanelSpec, section: usize) {
     }
     let (a, b) = (pm.element_length_m, pm.element_width_m);
     let base = base_points(a, b, section);
+    let mut base_rule = ElementRule::default();
+    base_rule.add_tensor(TensorBlock::gauss([0.0, 1.0], [0.0, 1.0], [a, b], section));
     let panel = mesh.panels.len();
     for j in 0..ny {
         for i in 0..nx {
@@ -218,6 +223,7 @@ fn add_panel(mesh: &mut Mesh, p: &PanelSpec, section: usize) {
                 corner_m: [i as f64 * a, j as f64 * b],
                 size_m: [a, b],
                 points: base.clone(),
+                rule: base_rule.clone(),
             });
         }
     }
@@ -284,21 +290,44 @@ fn add_overlay(mesh: &mut Mesh, o: &OverlaySpec) -> Result<(), FemError> {
             if clipped.len() < 3 || quadrature::polygon_area(&clipped) <= 1e-14 * a * b {
                 continue;
             }
-            let rule = overlap_rule(&clipped);
             let element = &mut mesh.elements[first + j * nx + i];
-            for (p, w) in rule {
-                element
-                    .points
-                    .push(point_at((p[0] - x0) / a, (p[1] - y0) / b, a, b, w, section_index));
+            let to_element = |p: Point2| ((p[0] - x0) / a, (p[1] - y0) / b);
+            let (rule, block) = match overlap_rule(&clipped) {
+                Overlap::Rectangle([lo, hi]) => {
+                    let ((xi0, eta0), (xi1, eta1)) = (to_element(lo), to_element(hi));
+                    let block = TensorBlock::gauss([xi0, xi1], [eta0, eta1], [a, b], section_index);
+                    let rule = quadrature::gauss_rectangle(lo[0], hi[0], lo[1], hi[1], BASE_GAUSS);
+                    (rule, Some(block))
+                }
+                Overlap::Polygon(rule) => (rule, None),
+            };
+            let points: Vec<QuadPoint> = rule
+                .into_iter()
+                .map(|(p, w)| {
+                    let (xi, eta) = to_element(p);
+                    point_at(xi, eta, a, b, w, section_index)
+                })
+                .collect();
+            match block {
+                Some(block) => element.rule.add_tensor(block),
+                None => element.rule.add_points(&points),
             }
+            element.points.extend(points);
         }
     }
     Ok(())
 }
 
-/// A rule on the overlap polygon: tensor Gauss when it is an axis-aligned rectangle (the common
-/// case of unrotated patches), collapsed Gauss on a fan of triangles otherwise.
-fn overlap_rule(poly: &[Point2]) -> Vec<(Point2, f64)> {
+/// How an overlap polygon is integrated.
+enum Overlap {
+    /// An axis-aligned rectangle (the common case of unrotated patches), [lower-left,
+    /// upper-right] in panel coordinates: 4 × 4 tensor Gauss.
+    Rectangle([Point2; 2]),
+    /// Any other polygon: collapsed Gauss on a fan of triangles, (point, weight).
+    Polygon(Vec<(Point2, f64)>),
+}
+
+fn overlap_rule(poly: &[Point2]) -> Overlap {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for p in poly {
         x0 = x0.min(p[0]);
@@ -308,8 +337,8 @@ fn overlap_rule(poly: &[Point2]) -> Vec<(Point2, f64)> {
     }
     let box_area = (x1 - x0) * (y1 - y0);
     if (quadrature::polygon_area(poly) - box_area).abs() <= 1e-12 * box_area {
-        quadrature::gauss_rectangle(x0, x1, y0, y1, BASE_GAUSS)
+        Overlap::Rectangle([[x0, y0], [x1, y1]])
     } else {
-        quadrature::gauss_polygon(poly, OVERLAY_TRIANGLE_GAUSS)
+        Overlap::Polygon(quadrature::gauss_polygon(poly, OVERLAY_TRIANGLE_GAUSS))
     }
 }

@@ -58,7 +58,7 @@ pub const SLOT_COUNT: usize = 5;
 pub type ShapeDerivatives = [[f64; SHAPE_COUNT]; SLOT_COUNT];
 
 /// 1-D Hermite cubics on an interval of length `h` at `t = x/h`: values, d/dx, d²/dx².
-fn hermite_1d(t: f64, h: f64) -> [[f64; 4]; 3] {
+pub fn hermite_1d(t: f64, h: f64) -> [[f64; 4]; 3] {
     let t2 = t * t;
     let t3 = t2 * t;
     [

@@ -420,6 +420,9 @@ impl MechanicalSystem for Damped<'_> {
     fn mass_matrix(&self) -> &SparseMatrix {
         self.drive.mass_matrix()
     }
+    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        self.drive.mass_mul_add(x, alpha, y)
+    }
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
         self.drive.force_residual(q, v, t, out);
         if let Some(d) = self.damping {

@@ -3,9 +3,7 @@
 //! shape), the scenario's loads with their time functions, and the recorded history (probe
 //! displacements, kinetic and strain energy). Progress is reported through a callback.
 
-use quell_dynamics::{
-    DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, MechanicalSystem, sparse,
-};
+use quell_dynamics::{DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, StepReport};
 use quell_fem::Model;
 use quell_fem::model::Drive;
 use quell_fem::piezo::{Patch, Role, sensor_voltage};
@@ -131,6 +129,93 @@ impl SimulationSettings {
     }
 }
 
+/// A simulation ready to step: the initial state, the integrator and what is recorded.
+/// [`simulate`] runs one to the end; a caller that only needs the states (a benchmark, a
+/// closed loop) steps it itself.
+pub struct Simulation<'a> {
+    model: &'a Model,
+    drive: Drive<'a>,
+    sensors: Vec<&'a Patch>,
+    state: DynamicState,
+    integrator: GeneralizedAlpha,
+    steps: usize,
+}
+
+impl<'a> Simulation<'a> {
+    /// The initial state of `settings.initial` (a static solve or a modal analysis if it asks
+    /// for one) and the integrator.
+    pub fn new(
+        model: &'a Model,
+        patches: &'a [Patch],
+        settings: &SimulationSettings,
+    ) -> Result<Self, SimulationError> {
+        let steps = settings.validate()?;
+        let (q0, v0, gain) = initial_state(model, settings.initial)?;
+        let drive = Drive {
+            load_gain: gain,
+            ..Drive::new(model)
+        };
+        let state = DynamicState::consistent(&drive, &q0, &v0, 0.0)?;
+        let config = IntegratorConfig {
+            rho_inf: settings.rho_inf,
+            step_s: settings.dt_s,
+            substeps: settings.substeps,
+            max_step_halvings: 3,
+            ..Default::default()
+        };
+        Ok(Self {
+            model,
+            drive,
+            sensors: patches.iter().filter(|p| p.role == Role::Sensor).collect(),
+            state,
+            integrator: GeneralizedAlpha::new(config)?,
+            steps,
+        })
+    }
+
+    /// Output steps of the whole run.
+    pub fn step_count(&self) -> usize {
+        self.steps
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &DynamicState {
+        &self.state
+    }
+
+    /// Advances one output step; a failure names the time and the coordinate.
+    pub fn step(&mut self) -> Result<StepReport, SimulationError> {
+        self.integrator
+            .step(&self.drive, &mut self.state)
+            .map_err(|e| diverged(self.model, e))
+    }
+
+    /// Runs all steps, recording the probes, the sensor patches and the energies after each;
+    /// `progress(fraction)` is called every few steps.
+    pub fn run(mut self, progress: &dyn Fn(f64)) -> Result<TimeHistory, SimulationError> {
+        let model = self.model;
+        let mut history = TimeHistory {
+            probe_names: model.probes().iter().map(|p| p.name.clone()).collect(),
+            probe_displacement_m: vec![Vec::with_capacity(self.steps + 1); model.probes().len()],
+            sensor_names: self.sensors.iter().map(|p| p.name.clone()).collect(),
+            sensor_voltage_v: vec![Vec::with_capacity(self.steps + 1); self.sensors.len()],
+            ..Default::default()
+        };
+        record(model, &self.state, &self.sensors, &mut history);
+        for k in 0..self.steps {
+            let report = self.step()?;
+            history.newton_iterations += report.newton_iterations;
+            history.max_constraint_residual = history.max_constraint_residual.max(report.constraint_residual);
+            record(model, &self.state, &self.sensors, &mut history);
+            if k % 50 == 0 {
+                progress((k + 1) as f64 / self.steps as f64);
+            }
+        }
+        progress(1.0);
+        Ok(history)
+    }
+}
+
 /// Simulates `model` under `settings`, recording the probes and the sensor patches among
 /// `patches`; `progress(fraction)` is called every few steps.
 pub fn simulate(
@@ -139,46 +224,10 @@ pub fn simulate(
     settings: &SimulationSettings,
     progress: &dyn Fn(f64),
 ) -> Result<TimeHistory, SimulationError> {
-    let sensors: Vec<&Patch> = patches.iter().filter(|p| p.role == Role::Sensor).collect();
-    let steps = settings.validate()?;
-    let (q0, v0, gain) = initial_state(model, settings.initial)?;
-    let drive = Drive {
-        load_gain: gain,
-        ..Drive::new(model)
-    };
-    let mut state = DynamicState::consistent(&drive, &q0, &v0, 0.0)?;
-    let config = IntegratorConfig {
-        rho_inf: settings.rho_inf,
-        step_s: settings.dt_s,
-        substeps: settings.substeps,
-        max_step_halvings: 3,
-        ..Default::default()
-    };
-    let mut integrator = GeneralizedAlpha::new(config)?;
-    let mut history = TimeHistory {
-        probe_names: model.probes().iter().map(|p| p.name.clone()).collect(),
-        probe_displacement_m: vec![Vec::with_capacity(steps + 1); model.probes().len()],
-        sensor_names: sensors.iter().map(|p| p.name.clone()).collect(),
-        sensor_voltage_v: vec![Vec::with_capacity(steps + 1); sensors.len()],
-        ..Default::default()
-    };
-    record(model, &drive, &state, &sensors, &mut history);
-    for k in 0..steps {
-        let report = integrator
-            .step(&drive, &mut state)
-            .map_err(|e| diverged(model, e))?;
-        history.newton_iterations += report.newton_iterations;
-        history.max_constraint_residual = history.max_constraint_residual.max(report.constraint_residual);
-        record(model, &drive, &state, &sensors, &mut history);
-        if k % 50 == 0 {
-            progress((k + 1) as f64 / steps as f64);
-        }
-    }
-    progress(1.0);
-    Ok(history)
+    Simulation::new(model, patches, settings)?.run(progress)
 }
 
-fn record(model: &Model, drive: &Drive<'_>, state: &DynamicState, sensors: &[&Patch], h: &mut TimeHistory) {
+fn record(model: &Model, state: &DynamicState, sensors: &[&Patch], h: &mut TimeHistory) {
     for (series, p) in h.sensor_voltage_v.iter_mut().zip(sensors) {
         series.push(sensor_voltage(model, &state.q, p));
     }
@@ -187,9 +236,7 @@ fn record(model: &Model, drive: &Drive<'_>, state: &DynamicState, sensors: &[&Pa
     for (i, series) in h.probe_displacement_m.iter_mut().enumerate() {
         series.push(model.probe_displacement_full(&full, i));
     }
-    let mv = sparse::mul(drive.mass_matrix(), &state.v);
-    h.kinetic_j
-        .push(0.5 * state.v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>());
+    h.kinetic_j.push(model.kinetic_energy(&state.v));
     h.strain_j.push(model.strain_energy(&state.q));
 }
 

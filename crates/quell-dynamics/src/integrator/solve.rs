@@ -8,9 +8,7 @@ use super::state::{DynamicState, check};
 use super::{JacobianUpdate, StepNewtonConfig};
 use crate::error::{DynamicsError, Result};
 use crate::linsolve::{SparseLu, SparseSolver};
-use crate::sparse::{
-    add_scaled, mul_add, mul_transpose_add, norm2, saddle_point, same_pattern, without_zeros,
-};
+use crate::sparse::{add_scaled, mul_add, mul_transpose_add, norm2, saddle_point, same_pattern};
 use crate::system::{MatrixWeights, MechanicalSystem, SparseMatrix};
 use std::borrow::Cow;
 
@@ -35,8 +33,6 @@ pub(super) struct StepSolver {
     carried_eta: Option<f64>,
     /// Largest carried η that may stop an iteration after its first step ([`carry_limit`]).
     carry_limit: f64,
-    /// M without its stored zeros, for the products M q̈.
-    mass: CompactMass,
     /// The velocity projection, if enabled.
     projection: Option<VelocityProjection>,
     /// The system's low-rank damping added to the solves.
@@ -51,7 +47,6 @@ impl StepSolver {
             solver: SparseSolver::new("generalized-α iteration matrix"),
             factor_h: None,
             carried_eta: None,
-            mass: CompactMass::default(),
             projection: velocity_projection.then(VelocityProjection::default),
             low_rank: LowRankCorrection::default(),
         }
@@ -133,7 +128,7 @@ impl StepSolver {
             // r_q = M q̈ + f(q, v, t) + Φ_qᵀ λ and r_Φ = Φ(q).
             let (r_q, r_phi) = rhs.split_at_mut(n);
             system.force_residual(&x.q, &x.v, t, r_q);
-            mul_add(self.mass.get(system.mass_matrix()), &x.qdd, 1.0, r_q);
+            system.mass_mul_add(&x.qdd, 1.0, r_q);
             if let Some(g) = phi_q {
                 mul_transpose_add(g, &x.lambda, 1.0, r_q);
                 system.constraint_residual(&x.q, r_phi);
@@ -233,29 +228,6 @@ impl StepSolver {
         let eta = (carried.max(f64::EPSILON) * self.config.contraction_growth).min(1.0);
         self.carried_eta = Some(eta);
         if eta <= self.carry_limit { eta } else { 1.0 }
-    }
-}
-
-/// A copy of the mass matrix without stored zeros, rebuilt when the system's matrix is a
-/// different one: recognised by the address, length and a sample of its values (the trait
-/// contract makes M constant for a system).
-#[derive(Debug, Default)]
-struct CompactMass {
-    key: Option<(usize, usize, Vec<f64>)>,
-    compact: Option<SparseMatrix>,
-}
-
-impl CompactMass {
-    fn get(&mut self, mass: &SparseMatrix) -> &SparseMatrix {
-        let values = mass.val();
-        let stride = (values.len() / 1024).max(1);
-        let sample: Vec<f64> = values.iter().step_by(stride).copied().collect();
-        let key = (values.as_ptr() as usize, values.len(), sample);
-        if self.key.as_ref() != Some(&key) || self.compact.is_none() {
-            self.compact = Some(without_zeros(mass));
-            self.key = Some(key);
-        }
-        self.compact.as_ref().expect("set above")
     }
 }
 

@@ -7,6 +7,7 @@
 
 mod describe;
 mod joints;
+mod mass;
 mod pattern;
 mod system;
 
@@ -15,14 +16,26 @@ use quell_dynamics::{MatrixWeights, SparseMatrix};
 use rayon::prelude::*;
 
 pub use self::joints::{ConstraintRow, HingeSpring};
+use self::mass::NodeMass;
 use self::pattern::FIXED;
 pub use self::system::Drive;
+use crate::batch;
 use crate::element::{self, ELEMENT_DOF, ElementMatrix, TangentScratch};
 use crate::error::FemError;
 use crate::loads::{self, MomentPoint};
 use crate::mesh::{self, Mesh, NODE_DOF};
 use crate::shape::{self, SHAPE_COUNT};
 use crate::spec::{LoadSpec, ModelSpec, SupportKind, TimeFunction};
+
+/// Elements per parallel task of the residual (about 0.5 µs each): fewer would cost more in
+/// task hand-over than they save.
+const ELEMENTS_PER_TASK: usize = 32;
+
+/// Fewest elements for which the residual is evaluated in parallel. Below, the hand-over to
+/// the thread pool (a futex wake-up and a wait, tens of µs per call) costs more than the
+/// second core saves: on the 8 × 6 single board (48 elements, 25 µs sequential) a 2-thread
+/// residual made `quell simulate` about 15 % slower.
+const PARALLEL_RESIDUAL_ELEMENTS: usize = 192;
 
 /// One applied load: its generalized force at factor 1 (constant part, full vector; empty if
 /// none), its configuration-dependent edge-moment points, its voltage, and its time function.
@@ -63,6 +76,9 @@ pub struct Model {
     /// The full coordinates each hinge spring couples.
     spring_coordinates: Vec<Vec<usize>>,
     mass: SparseMatrix,
+    /// The node blocks of M for the products M x (None only if M were not of the form m ⊗ I₃
+    /// on whole free nodes, which the assembly and the supports guarantee).
+    node_mass: Option<NodeMass>,
     /// Rayleigh coefficients, if damped.
     rayleigh: Option<quell_dynamics::RayleighCoefficients>,
     /// αM + βK₀: the damping matrix of the iteration matrix and of the linearised model.
@@ -121,6 +137,7 @@ impl Model {
             free_of_full,
             full_of_free,
             mass: SparseColMat::new(pattern.clone(), vec![0.0; pattern.row_idx().len()]),
+            node_mass: None,
             pattern,
             element_maps: maps,
             spring_maps,
@@ -213,6 +230,7 @@ impl Model {
         }
         self.total_mass_kg = total;
         self.mass = SparseColMat::new(self.pattern.clone(), values);
+        self.node_mass = NodeMass::from_matrix(&self.mass);
         Ok(())
     }
 
@@ -395,6 +413,21 @@ impl Model {
         vec![0.0; self.channel_count]
     }
 
+    /// y += α M x for free vectors x, y [kg · units of x].
+    pub fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        match &self.node_mass {
+            Some(m) => m.mul_add(x, alpha, y),
+            None => quell_dynamics::sparse::mul_add(&self.mass, x, alpha, y),
+        }
+    }
+
+    /// Kinetic energy ½ vᵀ M v at the free velocities `v` [J].
+    pub fn kinetic_energy(&self, v: &[f64]) -> f64 {
+        let mut mv = vec![0.0; v.len()];
+        self.mass_mul_add(v, 1.0, &mut mv);
+        0.5 * v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>()
+    }
+
     /// Strain energy U(q) with no voltage applied [J].
     pub fn strain_energy(&self, q: &[f64]) -> f64 {
         self.element_strain_energies(q, &self.zero_volts()).iter().sum()
@@ -408,7 +441,7 @@ impl Model {
         (0..self.mesh.elements.len())
             .map(|e| {
                 let q_e = self.element_coordinates(e, &full);
-                element::strain_energy(&self.mesh.elements[e].points, &self.mesh.sections, &q_e, volts)
+                batch::strain_energy(&self.mesh.elements[e].rule, &self.mesh.sections, &q_e, volts)
             })
             .collect()
     }
@@ -423,26 +456,78 @@ impl Model {
 
     /// Internal force ∂U/∂q at the channel voltages `volts` [V] into `out` [N]; returns U [J].
     pub fn internal_force_at(&self, q: &[f64], volts: &[f64], out: &mut [f64]) -> f64 {
-        assert_eq!(volts.len(), self.channel_count, "one voltage per channel");
-        let full = self.full_coordinates(q);
-        let per_element: Vec<(f64, [f64; ELEMENT_DOF])> = (0..self.mesh.elements.len())
-            .into_par_iter()
-            .with_min_len(8)
-            .map(|e| {
-                let q_e = self.element_coordinates(e, &full);
-                let mut f_e = [0.0; ELEMENT_DOF];
-                let points = &self.mesh.elements[e].points;
-                let u = element::internal_force(points, &self.mesh.sections, &q_e, volts, &mut f_e);
-                (u, f_e)
-            })
-            .collect();
-        out.fill(0.0);
-        let mut energy = 0.0;
-        for (e, (u, f_e)) in per_element.iter().enumerate() {
-            energy += u;
-            self.scatter_vector(e, f_e, out);
+        self.element_forces(q, None, volts, out)
+    }
+
+    /// Internal force at the channel voltages `volts` plus the Rayleigh damping force
+    /// α M v + β K_mat(q) v into `out` [N]; returns U [J]. The stiffness part is Kelvin–Voigt
+    /// strain-rate damping with the current material stiffness, so rigid motions (large
+    /// rotations) are not damped; at small amplitude it equals β K₀ v. The elastic and the
+    /// Kelvin–Voigt parts share one pass over the elements.
+    pub fn internal_and_damping_force(&self, q: &[f64], v: &[f64], volts: &[f64], out: &mut [f64]) -> f64 {
+        let Some(r) = self.rayleigh else {
+            return self.internal_force_at(q, volts, out);
+        };
+        let energy = if r.beta_s != 0.0 {
+            self.element_forces(q, Some((v, r.beta_s)), volts, out)
+        } else {
+            self.internal_force_at(q, volts, out)
+        };
+        if r.alpha_per_s != 0.0 {
+            self.mass_mul_add(v, r.alpha_per_s, out);
         }
         energy
+    }
+
+    /// Σ_e of the batched element forces (with the Kelvin–Voigt term when `rate` = (v, β) is
+    /// given, v free) into `out`; returns U [J]. Elements are scattered in element order
+    /// whether they were evaluated in parallel or not, so the result is bitwise the same for
+    /// any number of threads.
+    fn element_forces(&self, q: &[f64], rate: Option<(&[f64], f64)>, volts: &[f64], out: &mut [f64]) -> f64 {
+        assert_eq!(volts.len(), self.channel_count, "one voltage per channel");
+        let full = self.full_coordinates(q);
+        let v_full = rate.map(|(v, beta)| (self.full_velocities(v), beta));
+        let force = |e: usize| {
+            let q_e = self.element_coordinates(e, &full);
+            let v_e = v_full
+                .as_ref()
+                .map(|(v, beta)| (self.element_coordinates(e, v), *beta));
+            let mut f_e = [0.0; ELEMENT_DOF];
+            let rule = &self.mesh.elements[e].rule;
+            let rate_e = v_e.as_ref().map(|(v, beta)| (v, *beta));
+            let u = batch::internal_force(rule, &self.mesh.sections, &q_e, rate_e, volts, &mut f_e);
+            (u, f_e)
+        };
+        out.fill(0.0);
+        let mut energy = 0.0;
+        let count = self.mesh.elements.len();
+        if count < PARALLEL_RESIDUAL_ELEMENTS {
+            for e in 0..count {
+                let (u, f_e) = force(e);
+                energy += u;
+                self.scatter_vector(e, &f_e, out);
+            }
+        } else {
+            let per_element: Vec<(f64, [f64; ELEMENT_DOF])> = (0..count)
+                .into_par_iter()
+                .with_min_len(ELEMENTS_PER_TASK)
+                .map(force)
+                .collect();
+            for (e, (u, f_e)) in per_element.iter().enumerate() {
+                energy += u;
+                self.scatter_vector(e, f_e, out);
+            }
+        }
+        energy
+    }
+
+    /// All velocities from the free ones (fixed coordinates at rest).
+    fn full_velocities(&self, v: &[f64]) -> Vec<f64> {
+        let mut v_full = vec![0.0; self.full_dof()];
+        for (i, &k) in self.full_of_free.iter().enumerate() {
+            v_full[k] = v[i];
+        }
+        v_full
     }
 
     /// Strain energy ½ φ_eᵀ K_e(q) φ_e of each element for the shape φ (free coordinates) [J]:
@@ -498,9 +583,22 @@ impl Model {
     pub fn channel_charge(&self, q: &[f64], c: usize) -> f64 {
         let mut unit = self.zero_volts();
         unit[c] = 1.0;
-        let with: f64 = self.element_strain_energies(q, &unit).iter().sum();
-        let without: f64 = self.element_strain_energies(q, &self.zero_volts()).iter().sum();
-        without - with
+        let zero = self.zero_volts();
+        let full = self.full_coordinates(q);
+        let sections = &self.mesh.sections;
+        // Only elements with points on the channel's sections differ between the two voltages.
+        let driven = |section: usize| sections[section].voltage_channel == Some(c);
+        self.mesh
+            .elements
+            .iter()
+            .enumerate()
+            .filter(|(_, el)| el.rule.has_section(driven))
+            .map(|(e, el)| {
+                let q_e = self.element_coordinates(e, &full);
+                batch::strain_energy(&el.rule, sections, &q_e, &zero)
+                    - batch::strain_energy(&el.rule, sections, &q_e, &unit)
+            })
+            .sum()
     }
 
     /// Number of applied loads.
@@ -671,39 +769,6 @@ impl Model {
                     out[i] += f;
                 }
             }
-        }
-    }
-
-    /// Rayleigh damping force α M v + β K_mat(q) v added to `out` [N]. The stiffness part is
-    /// Kelvin–Voigt strain-rate damping with the current material stiffness, so rigid motions
-    /// (large rotations) are not damped; at small amplitude it equals β K₀ v.
-    pub fn add_damping_forces(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        let Some(r) = self.rayleigh else { return };
-        if r.alpha_per_s != 0.0 {
-            quell_dynamics::sparse::mul_add(&self.mass, v, r.alpha_per_s, out);
-        }
-        if r.beta_s == 0.0 {
-            return;
-        }
-        let full = self.full_coordinates(q);
-        let mut v_full = vec![0.0; self.full_dof()];
-        for (i, &k) in self.full_of_free.iter().enumerate() {
-            v_full[k] = v[i];
-        }
-        let per_element: Vec<[f64; ELEMENT_DOF]> = (0..self.mesh.elements.len())
-            .into_par_iter()
-            .with_min_len(8)
-            .map(|e| {
-                let q_e = self.element_coordinates(e, &full);
-                let v_e = self.element_coordinates(e, &v_full);
-                let mut f_e = [0.0; ELEMENT_DOF];
-                let points = &self.mesh.elements[e].points;
-                element::viscous_force(points, &self.mesh.sections, &q_e, &v_e, r.beta_s, &mut f_e);
-                f_e
-            })
-            .collect();
-        for (e, f_e) in per_element.iter().enumerate() {
-            self.scatter_vector(e, f_e, out);
         }
     }
 

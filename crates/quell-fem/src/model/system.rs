@@ -96,11 +96,13 @@ impl MechanicalSystem for Drive<'_> {
     fn mass_matrix(&self) -> &SparseMatrix {
         &self.model.mass
     }
+    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        self.model.mass_mul_add(x, alpha, y)
+    }
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
         let (factors, volts) = self.inputs_at(t);
-        self.model.internal_force_at(q, &volts, out);
+        self.model.internal_and_damping_force(q, v, &volts, out);
         self.model.add_hinge_forces(q, v, out);
-        self.model.add_damping_forces(q, v, out);
         let mut f = vec![0.0; out.len()];
         self.model.applied_force_with(q, &factors, &mut f);
         for (o, fa) in out.iter_mut().zip(&f) {
@@ -116,6 +118,9 @@ impl MechanicalSystem for Drive<'_> {
 impl MechanicalSystem for Model {
     fn mass_matrix(&self) -> &SparseMatrix {
         &self.mass
+    }
+    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
+        Model::mass_mul_add(self, x, alpha, y)
     }
     fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
         Drive::new(self).force_residual(q, v, t, out)

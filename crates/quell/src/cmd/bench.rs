@@ -8,12 +8,13 @@ use std::time::Instant;
 
 use quell_dynamics::{MatrixWeights, StaticSystem};
 use quell_fem::Model;
+use quell_fem::batch;
 use quell_fem::element::{self, ELEMENT_DOF, TangentScratch};
 use quell_study::analysis::solve_modes;
 use quell_study::build::build_model;
 use quell_study::plant::{Plant, StateSpacePlant};
 use quell_study::reduced::{ReducedModelConfig, reduced_model};
-use quell_study::simulate::{InitialCondition, SimulationSettings, simulate};
+use quell_study::simulate::{InitialCondition, Simulation, SimulationSettings};
 use serde_json::json;
 
 use crate::exit::{Failure, Outcome};
@@ -55,9 +56,12 @@ fn deformed(model: &Model) -> Vec<f64> {
         .collect()
 }
 
-/// Simulated seconds per wall second of the embedded single board: the full nonlinear model
-/// (1 s of mode-1 motion, h = 1 ms) and the 10-mode reduced model (stepped at 1 kHz for 100 s).
-fn realtime_factors() -> Result<(f64, f64), Failure> {
+/// Simulated seconds per wall second of the embedded single board, best of three runs of 1 s of
+/// mode-1 motion (h = 1 ms): the full nonlinear model's generalized-α steps with the tip probe
+/// read after each (what a closed loop needs), and `quell simulate`'s whole loop, which also
+/// records both energies and the sensor voltage at every step. The set-up (the modal analysis
+/// of the initial shape, the first factorization's symbolic analysis) is outside the timing.
+fn full_model_realtime_factors() -> Result<(f64, f64), Failure> {
     let scenario = super::scenarios::load("single-board")?;
     let built = build_model(&scenario).map_err(Failure::input)?;
     let settings = SimulationSettings {
@@ -70,9 +74,34 @@ fn realtime_factors() -> Result<(f64, f64), Failure> {
             peak_velocity_m_s: 0.005,
         },
     };
-    let start = Instant::now();
-    simulate(&built.model, &built.patches, &settings, &|_| {}).map_err(Failure::numerical)?;
-    let full = settings.duration_s / start.elapsed().as_secs_f64();
+    let tip = built
+        .model
+        .probes()
+        .iter()
+        .position(|p| p.name == "tip")
+        .unwrap_or(0);
+    let (mut stepping_s, mut simulate_s) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..3 {
+        let mut sim = Simulation::new(&built.model, &built.patches, &settings).map_err(Failure::numerical)?;
+        let start = Instant::now();
+        for _ in 0..sim.step_count() {
+            sim.step().map_err(Failure::numerical)?;
+            black_box(built.model.probe_displacement(&sim.state().q, tip));
+        }
+        stepping_s = stepping_s.min(start.elapsed().as_secs_f64());
+        let sim = Simulation::new(&built.model, &built.patches, &settings).map_err(Failure::numerical)?;
+        let start = Instant::now();
+        black_box(sim.run(&|_| {}).map_err(Failure::numerical)?);
+        simulate_s = simulate_s.min(start.elapsed().as_secs_f64());
+    }
+    Ok((settings.duration_s / stepping_s, settings.duration_s / simulate_s))
+}
+
+/// Simulated seconds per wall second of the 10-mode reduced model of the single board, stepped
+/// at 1 kHz for 100 s.
+fn reduced_model_realtime_factor() -> Result<f64, Failure> {
+    let scenario = super::scenarios::load("single-board")?;
+    let built = build_model(&scenario).map_err(Failure::input)?;
     let reduced = reduced_model(&built, &ReducedModelConfig::default()).map_err(Failure::numerical)?;
     let (ss, channels) = reduced.plant_model("tip").map_err(Failure::numerical)?;
     let mut plant = StateSpacePlant::new(&ss, channels, 1e-3, None).map_err(Failure::numerical)?;
@@ -85,8 +114,7 @@ fn realtime_factors() -> Result<(f64, f64), Failure> {
             .step(black_box(&inputs), &mut outputs)
             .map_err(Failure::numerical)?;
     }
-    let reduced_rt = steps as f64 * 1e-3 / start.elapsed().as_secs_f64();
-    Ok((full, reduced_rt))
+    Ok(steps as f64 * 1e-3 / start.elapsed().as_secs_f64())
 }
 
 /// Runs `quell bench`.
@@ -103,7 +131,7 @@ pub fn run(args: Args) -> Outcome {
     let reps = 2000;
     let force_s = median_seconds(9, || {
         for _ in 0..reps {
-            element::internal_force(&el.points, &mesh.sections, black_box(&q_e), &[], &mut f_e);
+            batch::internal_force(&el.rule, &mesh.sections, black_box(&q_e), None, &[], &mut f_e);
         }
     }) / reps as f64;
     let tangent_s = median_seconds(9, || {
@@ -134,13 +162,14 @@ pub fn run(args: Args) -> Outcome {
         black_box(solve_modes(&large, &q0_large, 10, 0.0).expect("modes of the 32 x 24 board"));
     });
     let _ = board.static_tangent(&q0, 0.0);
-    let (full_rt, reduced_rt) = realtime_factors()?;
+    let (full_rt, simulate_rt) = full_model_realtime_factors()?;
+    let reduced_rt = reduced_model_realtime_factor()?;
     let figures = [
         (
             "element_force_ns",
             force_s * 1e9,
             "ns",
-            "one element's internal force (4×4 Gauss)",
+            "one element's internal force (4×4 Gauss, the residual kernel)",
         ),
         (
             "element_tangent_ns",
@@ -173,6 +202,12 @@ pub fn run(args: Args) -> Outcome {
             "simulated s per wall s, full nonlinear, h = 1 ms",
         ),
         (
+            "single_board_simulate_realtime_factor",
+            simulate_rt,
+            "x",
+            "the same with `quell simulate`'s recording (energies, sensor)",
+        ),
+        (
             "reduced_model_realtime_factor",
             reduced_rt,
             "x",
@@ -187,7 +222,7 @@ pub fn run(args: Args) -> Outcome {
         println!("{}", serde_json::Value::Object(doc));
     } else {
         for (k, v, unit, what) in figures {
-            println!("{k:<28} {v:>12.3} {unit:<3} {what}");
+            println!("{k:<38} {v:>12.3} {unit:<3} {what}");
         }
     }
     Ok(())
