@@ -240,12 +240,19 @@ impl GeneralizedAlpha {
         let mut halvings = 0;
         loop {
             let substeps = self.config.substeps << halvings;
-            let mut trial = state.clone();
-            match self.advance(system, &mut trial, h_s, substeps, halvings) {
-                Ok(report) => {
+            let result = if substeps == 1 {
+                // A single internal step leaves `state` unchanged when it fails: no copy.
+                self.advance(system, state, h_s, 1, halvings)
+            } else {
+                let mut trial = state.clone();
+                let result = self.advance(system, &mut trial, h_s, substeps, halvings);
+                if result.is_ok() {
                     *state = trial;
-                    return Ok(report);
                 }
+                result
+            };
+            match result {
+                Ok(report) => return Ok(report),
                 Err(DynamicsError::StepNotConverged { .. }) if halvings < self.config.max_step_halvings => {
                     halvings += 1;
                 }

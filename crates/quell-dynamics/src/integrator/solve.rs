@@ -94,10 +94,11 @@ impl StepSolver {
         let bp = p.beta_prime(h);
         let gp = p.gamma_prime(h);
         let mut x = Predictor::new(p, state, h);
-        let weights: Vec<f64> = state
+        // 1 / (atol + rtol·|q_i|): the weighted norm multiplies instead of dividing.
+        let inverse_weights: Vec<f64> = state
             .q
             .iter()
-            .map(|qi| self.config.absolute_tolerance + self.config.relative_tolerance * qi.abs())
+            .map(|qi| 1.0 / (self.config.absolute_tolerance + self.config.relative_tolerance * qi.abs()))
             .collect();
         // Φ_q once per attempt when the system declares it constant, else at every iterate.
         let constant_phi_q =
@@ -113,7 +114,6 @@ impl StepSolver {
         };
         let mut refactor = false;
         let mut previous_norm: Option<f64> = None;
-        let mut worst_coordinate = 0;
         for k in 1..=self.config.max_iterations {
             report.iterations = k;
             let varying_phi_q;
@@ -162,8 +162,7 @@ impl StepSolver {
             x.apply(&rhs, bp, gp);
             check(t, "position", &x.q)?;
             check(t, "velocity", &x.v)?;
-            let norm = weighted_rms(&rhs[..n], &weights);
-            worst_coordinate = largest_weighted(&rhs[..n], &weights);
+            let norm = weighted_rms(&rhs[..n], &inverse_weights);
             let (theta, eta) = match previous_norm {
                 Some(prev) if prev > 0.0 => {
                     let theta = norm / prev;
@@ -211,7 +210,8 @@ impl StepSolver {
             iterations: report.iterations,
             force_residual_n: report.force_residual_n,
             constraint_residual: report.constraint_residual,
-            worst_coordinate,
+            // rhs holds the last increment.
+            worst_coordinate: largest_weighted(&rhs[..n], &inverse_weights),
         })
     }
 }
@@ -292,22 +292,26 @@ fn iteration_matrix<S: MechanicalSystem + ?Sized>(
     saddle_point(&a, g)
 }
 
-/// The index i of the largest |x_i / w_i| (0 if empty).
-fn largest_weighted(x: &[f64], w: &[f64]) -> usize {
+/// The index i of the largest |x_i · iw_i| (0 if empty).
+fn largest_weighted(x: &[f64], inverse_weights: &[f64]) -> usize {
     x.iter()
-        .zip(w)
-        .map(|(xi, wi)| (xi / wi).abs())
+        .zip(inverse_weights)
+        .map(|(xi, iw)| (xi * iw).abs())
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(0, |(i, _)| i)
 }
 
-/// rms(x_i / w_i).
-fn weighted_rms(x: &[f64], w: &[f64]) -> f64 {
+/// rms(x_i · iw_i), iw_i the inverse weights.
+fn weighted_rms(x: &[f64], inverse_weights: &[f64]) -> f64 {
     if x.is_empty() {
         return 0.0;
     }
-    let s: f64 = x.iter().zip(w).map(|(xi, wi)| (xi / wi) * (xi / wi)).sum();
+    let s: f64 = x
+        .iter()
+        .zip(inverse_weights)
+        .map(|(xi, iw)| (xi * iw) * (xi * iw))
+        .sum();
     (s / x.len() as f64).sqrt()
 }
 

@@ -26,18 +26,6 @@ const BLOCK_OF: [[usize; 4]; 4] = {
     table
 };
 
-/// Derivative order (along x, along y) of each slot: r_x = S′V, r_y = SV′, r_xx = S″V,
-/// r_yy = SV″, r_xy = S′V′.
-const SLOT_ORDERS: [(usize, usize); SLOT_COUNT] = {
-    let mut t = [(0, 0); SLOT_COUNT];
-    t[slot::X] = (1, 0);
-    t[slot::Y] = (0, 1);
-    t[slot::XX] = (2, 0);
-    t[slot::YY] = (0, 2);
-    t[slot::XY] = (1, 1);
-    t
-};
-
 /// One row of a block: the four points at one η.
 #[derive(Debug, Clone)]
 struct Row {
@@ -58,6 +46,8 @@ pub struct TensorBlock {
 }
 
 /// Per coordinate block q and component c: Σ_p S_p^(j)(ξ_a) x_(p,q),c, `[j][q][c]`, lanes = ξ_a.
+/// The slots take (x order, y order) = r_x (1, 0), r_y (0, 1), r_xx (2, 0), r_yy (0, 2),
+/// r_xy (1, 1) of S_p^(j) V_q^(k).
 pub(super) type Partial = [[[f64x4; 3]; 4]; 3];
 
 impl TensorBlock {
@@ -121,20 +111,23 @@ impl TensorBlock {
     }
 
     /// Second contraction: the five derivative vectors of row `r` from [`Self::partial`].
+    /// Each partial sum is loaded once and feeds every slot that needs it.
     #[inline(always)]
     pub(super) fn row_derivatives(&self, u: &Partial, r: usize) -> [V3; SLOT_COUNT] {
         let v = &self.rows[r].along_y;
-        std::array::from_fn(|k| {
-            let (jx, jy) = SLOT_ORDERS[k];
-            let mut d = [f64x4::ZERO; 3];
-            for q in 0..4 {
-                let vq = f64x4::splat(v[jy][q]);
-                for c in 0..3 {
-                    d[c] = vq.mul_add(u[jx][q][c], d[c]);
-                }
+        let mut d = [[f64x4::ZERO; 3]; SLOT_COUNT];
+        for q in 0..4 {
+            let [v0, v1, v2] = [0, 1, 2].map(|k| f64x4::splat(v[k][q]));
+            for c in 0..3 {
+                let (u0, u1, u2) = (u[0][q][c], u[1][q][c], u[2][q][c]);
+                d[slot::X][c] = v0.mul_add(u1, d[slot::X][c]);
+                d[slot::XY][c] = v1.mul_add(u1, d[slot::XY][c]);
+                d[slot::Y][c] = v1.mul_add(u0, d[slot::Y][c]);
+                d[slot::YY][c] = v2.mul_add(u0, d[slot::YY][c]);
+                d[slot::XX][c] = v0.mul_add(u2, d[slot::XX][c]);
             }
-            d
-        })
+        }
+        d
     }
 
     /// Adds the weighted gradient `wg` of row `r` to the back-contraction `z` (transpose of
@@ -142,13 +135,12 @@ impl TensorBlock {
     #[inline(always)]
     pub(super) fn row_scatter(&self, wg: &[V3; SLOT_COUNT], r: usize, z: &mut Partial) {
         let v = &self.rows[r].along_y;
-        for k in 0..SLOT_COUNT {
-            let (jx, jy) = SLOT_ORDERS[k];
-            for q in 0..4 {
-                let vq = f64x4::splat(v[jy][q]);
-                for c in 0..3 {
-                    z[jx][q][c] = vq.mul_add(wg[k][c], z[jx][q][c]);
-                }
+        for q in 0..4 {
+            let [v0, v1, v2] = [0, 1, 2].map(|k| f64x4::splat(v[k][q]));
+            for c in 0..3 {
+                z[0][q][c] = v2.mul_add(wg[slot::YY][c], v1.mul_add(wg[slot::Y][c], z[0][q][c]));
+                z[1][q][c] = v1.mul_add(wg[slot::XY][c], v0.mul_add(wg[slot::X][c], z[1][q][c]));
+                z[2][q][c] = v0.mul_add(wg[slot::XX][c], z[2][q][c]);
             }
         }
     }

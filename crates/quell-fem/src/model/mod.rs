@@ -9,6 +9,7 @@ mod describe;
 mod joints;
 mod mass;
 mod pattern;
+mod slots;
 mod system;
 
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
@@ -18,6 +19,7 @@ use rayon::prelude::*;
 pub use self::joints::{ConstraintRow, HingeSpring};
 use self::mass::NodeMass;
 use self::pattern::FIXED;
+use self::slots::NodeSlots;
 pub use self::system::Drive;
 use crate::batch;
 use crate::element::{self, ELEMENT_DOF, ElementMatrix, TangentScratch};
@@ -79,6 +81,8 @@ pub struct Model {
     /// The node blocks of M for the products M x (None only if M were not of the form m ⊗ I₃
     /// on whole free nodes, which the assembly and the supports guarantee).
     node_mass: Option<NodeMass>,
+    /// Where each node's coordinates sit in the free vector.
+    slots: NodeSlots,
     /// Rayleigh coefficients, if damped.
     rayleigh: Option<quell_dynamics::RayleighCoefficients>,
     /// αM + βK₀: the damping matrix of the iteration matrix and of the linearised model.
@@ -132,12 +136,14 @@ impl Model {
         let (pattern, mut maps) = pattern::build(&free_of_full, full_of_free.len(), &groups);
         let spring_maps = maps.split_off(mesh.elements.len());
         let n = full_of_free.len();
+        let slots = NodeSlots::new(&free_of_full, mesh.node_count);
         let mut model = Self {
             mesh,
             free_of_full,
             full_of_free,
             mass: SparseColMat::new(pattern.clone(), vec![0.0; pattern.row_idx().len()]),
             node_mass: None,
+            slots,
             pattern,
             element_maps: maps,
             spring_maps,
@@ -437,10 +443,14 @@ impl Model {
     /// ∫ (½ eᵀGe + (s₀ + V s_V)ᵀe) dA.
     pub fn element_strain_energies(&self, q: &[f64], volts: &[f64]) -> Vec<f64> {
         assert_eq!(volts.len(), self.channel_count, "one voltage per channel");
-        let full = self.full_coordinates(q);
+        assert_eq!(
+            q.len(),
+            self.free_dof(),
+            "free coordinate vector has the wrong length"
+        );
         (0..self.mesh.elements.len())
             .map(|e| {
-                let q_e = self.element_coordinates(e, &full);
+                let q_e = self.slots.gather(&self.mesh, e, q, |k| self.mesh.reference[k]);
                 batch::strain_energy(&self.mesh.elements[e].rule, &self.mesh.sections, &q_e, volts)
             })
             .collect()
@@ -485,13 +495,15 @@ impl Model {
     /// any number of threads.
     fn element_forces(&self, q: &[f64], rate: Option<(&[f64], f64)>, volts: &[f64], out: &mut [f64]) -> f64 {
         assert_eq!(volts.len(), self.channel_count, "one voltage per channel");
-        let full = self.full_coordinates(q);
-        let v_full = rate.map(|(v, beta)| (self.full_velocities(v), beta));
+        assert_eq!(
+            q.len(),
+            self.free_dof(),
+            "free coordinate vector has the wrong length"
+        );
+        let reference = |k: usize| self.mesh.reference[k];
         let force = |e: usize| {
-            let q_e = self.element_coordinates(e, &full);
-            let v_e = v_full
-                .as_ref()
-                .map(|(v, beta)| (self.element_coordinates(e, v), *beta));
+            let q_e = self.slots.gather(&self.mesh, e, q, reference);
+            let v_e = rate.map(|(v, beta)| (self.slots.gather(&self.mesh, e, v, |_| 0.0), beta));
             let mut f_e = [0.0; ELEMENT_DOF];
             let rule = &self.mesh.elements[e].rule;
             let rate_e = v_e.as_ref().map(|(v, beta)| (v, *beta));
@@ -505,7 +517,7 @@ impl Model {
             for e in 0..count {
                 let (u, f_e) = force(e);
                 energy += u;
-                self.scatter_vector(e, &f_e, out);
+                self.slots.scatter(&self.mesh, e, &f_e, out);
             }
         } else {
             let per_element: Vec<(f64, [f64; ELEMENT_DOF])> = (0..count)
@@ -515,19 +527,10 @@ impl Model {
                 .collect();
             for (e, (u, f_e)) in per_element.iter().enumerate() {
                 energy += u;
-                self.scatter_vector(e, f_e, out);
+                self.slots.scatter(&self.mesh, e, f_e, out);
             }
         }
         energy
-    }
-
-    /// All velocities from the free ones (fixed coordinates at rest).
-    fn full_velocities(&self, v: &[f64]) -> Vec<f64> {
-        let mut v_full = vec![0.0; self.full_dof()];
-        for (i, &k) in self.full_of_free.iter().enumerate() {
-            v_full[k] = v[i];
-        }
-        v_full
     }
 
     /// Strain energy ½ φ_eᵀ K_e(q) φ_e of each element for the shape φ (free coordinates) [J]:
@@ -584,7 +587,6 @@ impl Model {
         let mut unit = self.zero_volts();
         unit[c] = 1.0;
         let zero = self.zero_volts();
-        let full = self.full_coordinates(q);
         let sections = &self.mesh.sections;
         // Only elements with points on the channel's sections differ between the two voltages.
         let driven = |section: usize| sections[section].voltage_channel == Some(c);
@@ -594,7 +596,7 @@ impl Model {
             .enumerate()
             .filter(|(_, el)| el.rule.has_section(driven))
             .map(|(e, el)| {
-                let q_e = self.element_coordinates(e, &full);
+                let q_e = self.slots.gather(&self.mesh, e, q, |k| self.mesh.reference[k]);
                 batch::strain_energy(&el.rule, sections, &q_e, &zero)
                     - batch::strain_energy(&el.rule, sections, &q_e, &unit)
             })

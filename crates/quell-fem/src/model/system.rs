@@ -103,10 +103,12 @@ impl MechanicalSystem for Drive<'_> {
         let (factors, volts) = self.inputs_at(t);
         self.model.internal_and_damping_force(q, v, &volts, out);
         self.model.add_hinge_forces(q, v, out);
-        let mut f = vec![0.0; out.len()];
-        self.model.applied_force_with(q, &factors, &mut f);
-        for (o, fa) in out.iter_mut().zip(&f) {
-            *o -= fa;
+        if factors.iter().any(|&w| w != 0.0) {
+            let mut f = vec![0.0; out.len()];
+            self.model.applied_force_with(q, &factors, &mut f);
+            for (o, fa) in out.iter_mut().zip(&f) {
+                *o -= fa;
+            }
         }
     }
     fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
