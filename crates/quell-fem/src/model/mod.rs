@@ -797,22 +797,29 @@ impl Model {
 
     /// Displacement of a probe from the reference [m].
     pub fn probe_displacement(&self, q: &[f64], probe: usize) -> [f64; 3] {
-        let full = self.full_coordinates(q);
-        self.probe_displacement_full(&full, probe)
+        let p = &self.probes[probe];
+        let q_e = self
+            .slots
+            .gather(&self.mesh, p.element, q, |k| self.mesh.reference[k]);
+        probe_offset(p, &q_e)
     }
 
     /// Displacement of a probe from the reference given all coordinates [m].
     pub fn probe_displacement_full(&self, full: &[f64], probe: usize) -> [f64; 3] {
         let p = &self.probes[probe];
-        let q_e = self.element_coordinates(p.element, full);
-        let mut r = [0.0; 3];
-        for i in 0..SHAPE_COUNT {
-            for c in 0..3 {
-                r[c] += p.values[i] * q_e[3 * i + c];
-            }
-        }
-        std::array::from_fn(|c| r[c] - p.reference_m[c])
+        probe_offset(p, &self.element_coordinates(p.element, full))
     }
+}
+
+/// r(probe) − r₀(probe) from the coordinates of the probe's element [m].
+fn probe_offset(p: &Probe, q_e: &[f64; ELEMENT_DOF]) -> [f64; 3] {
+    let mut r = [0.0; 3];
+    for i in 0..SHAPE_COUNT {
+        for c in 0..3 {
+            r[c] += p.values[i] * q_e[3 * i + c];
+        }
+    }
+    std::array::from_fn(|c| r[c] - p.reference_m[c])
 }
 
 fn panel<'a>(mesh: &'a Mesh, index: usize, what: &str) -> Result<&'a mesh::PanelMesh, FemError> {

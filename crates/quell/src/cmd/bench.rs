@@ -56,12 +56,22 @@ fn deformed(model: &Model) -> Vec<f64> {
         .collect()
 }
 
-/// Simulated seconds per wall second of the embedded single board, best of three runs of 1 s of
-/// mode-1 motion (h = 1 ms): the full nonlinear model's generalized-α steps with the tip probe
-/// read after each (what a closed loop needs), and `quell simulate`'s whole loop, which also
-/// records both energies and the sensor voltage at every step. The set-up (the modal analysis
-/// of the initial shape, the first factorization's symbolic analysis) is outside the timing.
-fn full_model_realtime_factors() -> Result<(f64, f64), Failure> {
+/// Timings of the embedded single board under the full nonlinear model, best of five runs of
+/// 1 s of mode-1 motion (h = 1 ms; the best filters out time stolen by other work on the
+/// machine).
+struct FullModelTimings {
+    /// Simulated seconds per wall second of the generalized-α steps after the first, with the
+    /// tip probe read after each (what a closed loop needs).
+    stepping_rt: f64,
+    /// The first step of a new integrator [s]: tangent assembly, symbolic and numeric
+    /// factorization of the iteration matrix, done once per run.
+    first_step_s: f64,
+    /// Simulated seconds per wall second of `quell simulate`'s whole 1-s loop, first step and
+    /// recording (both energies and the sensor voltage at every step) included.
+    simulate_rt: f64,
+}
+
+fn full_model_timings() -> Result<FullModelTimings, Failure> {
     let scenario = super::scenarios::load("single-board")?;
     let built = build_model(&scenario).map_err(Failure::input)?;
     let settings = SimulationSettings {
@@ -80,11 +90,14 @@ fn full_model_realtime_factors() -> Result<(f64, f64), Failure> {
         .iter()
         .position(|p| p.name == "tip")
         .unwrap_or(0);
-    let (mut stepping_s, mut simulate_s) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..3 {
+    let (mut first_s, mut stepping_s, mut simulate_s) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
         let mut sim = Simulation::new(&built.model, &built.patches, &settings).map_err(Failure::numerical)?;
         let start = Instant::now();
-        for _ in 0..sim.step_count() {
+        sim.step().map_err(Failure::numerical)?;
+        first_s = first_s.min(start.elapsed().as_secs_f64());
+        let start = Instant::now();
+        for _ in 1..sim.step_count() {
             sim.step().map_err(Failure::numerical)?;
             black_box(built.model.probe_displacement(&sim.state().q, tip));
         }
@@ -94,7 +107,12 @@ fn full_model_realtime_factors() -> Result<(f64, f64), Failure> {
         black_box(sim.run(&|_| {}).map_err(Failure::numerical)?);
         simulate_s = simulate_s.min(start.elapsed().as_secs_f64());
     }
-    Ok((settings.duration_s / stepping_s, settings.duration_s / simulate_s))
+    let steps = (settings.duration_s / settings.dt_s).round();
+    Ok(FullModelTimings {
+        stepping_rt: (steps - 1.0) * settings.dt_s / stepping_s,
+        first_step_s: first_s,
+        simulate_rt: settings.duration_s / simulate_s,
+    })
 }
 
 /// Simulated seconds per wall second of the 10-mode reduced model of the single board, stepped
@@ -162,7 +180,7 @@ pub fn run(args: Args) -> Outcome {
         black_box(solve_modes(&large, &q0_large, 10, 0.0).expect("modes of the 32 x 24 board"));
     });
     let _ = board.static_tangent(&q0, 0.0);
-    let (full_rt, simulate_rt) = full_model_realtime_factors()?;
+    let full = full_model_timings()?;
     let reduced_rt = reduced_model_realtime_factor()?;
     let figures = [
         (
@@ -197,15 +215,21 @@ pub fn run(args: Args) -> Outcome {
         ),
         (
             "single_board_realtime_factor",
-            full_rt,
+            full.stepping_rt,
             "x",
-            "simulated s per wall s, full nonlinear, h = 1 ms",
+            "simulated s per wall s, full nonlinear, h = 1 ms, after the first step",
+        ),
+        (
+            "single_board_first_step_ms",
+            full.first_step_s * 1e3,
+            "ms",
+            "its first step: tangent, symbolic + numeric factorization",
         ),
         (
             "single_board_simulate_realtime_factor",
-            simulate_rt,
+            full.simulate_rt,
             "x",
-            "the same with `quell simulate`'s recording (energies, sensor)",
+            "`quell simulate`, 1 s: first step and recording included",
         ),
         (
             "reduced_model_realtime_factor",
