@@ -156,22 +156,6 @@ pub fn saddle_point(a: &SparseMatrix, g: &SparseMatrix) -> SparseMatrix {
     from_columns(n + m, columns)
 }
 
-/// A copy of `a` without its explicitly stored zeros (a mass matrix that shares the pattern of
-/// the stiffness stores many), for cheaper products.
-pub fn without_zeros(a: &SparseMatrix) -> SparseMatrix {
-    let columns = (0..a.ncols())
-        .map(|j| {
-            let (rows, vals) = column(a, j);
-            rows.iter()
-                .zip(vals)
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(&i, &v)| (i, v))
-                .collect()
-        })
-        .collect();
-    from_columns(a.nrows(), columns)
-}
-
 /// Scales every stored value of `a` by `s` in place.
 pub fn scale_in_place(a: &mut SparseMatrix, s: f64) {
     for v in a.val_mut() {
@@ -253,14 +237,6 @@ mod tests {
         assert_eq!(c[(1, 0)], 1.0);
         assert_eq!(c[(1, 1)], 2.0);
         assert_eq!(c[(0, 1)], 0.0);
-    }
-
-    #[test]
-    fn dropping_stored_zeros_keeps_the_matrix() {
-        let a = from_triplets(3, 3, &[(0, 0, 1.0), (1, 0, 0.0), (2, 1, -2.0), (1, 2, 0.0)]);
-        let b = without_zeros(&a);
-        assert_eq!(b.val().len(), 2);
-        assert_eq!(to_dense(&a), to_dense(&b));
     }
 
     #[test]
