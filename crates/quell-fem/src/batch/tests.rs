@@ -237,3 +237,21 @@ fn damping_force_is_the_gradient_of_the_dissipation_function() {
         );
     }
 }
+
+/// Reference: the portable bodies. The copies compiled for AVX-512VL (used when the CPU has
+/// it) must give bitwise the same numbers: the same instructions, more registers.
+#[test]
+fn wide_register_copies_are_bitwise_the_portable_kernels() {
+    let (sections, q, v) = (sections(), deformed(), velocity());
+    let rule = rule();
+    let (mut f, mut f_body) = ([0.0; ELEMENT_DOF], [0.0; ELEMENT_DOF]);
+    let u = internal_force(&rule, &sections, &q, Some((&v, 2.5e-3)), &VOLTS, &mut f);
+    let u_body = internal_force_body(&rule, &sections, &q, Some((&v, 2.5e-3)), &VOLTS, &mut f_body);
+    assert_eq!(u.to_bits(), u_body.to_bits());
+    assert!(f.iter().zip(&f_body).all(|(a, b)| a.to_bits() == b.to_bits()));
+    let e = strain_energy(&rule, &sections, &q, &VOLTS);
+    assert_eq!(
+        e.to_bits(),
+        strain_energy_body(&rule, &sections, &q, &VOLTS).to_bits()
+    );
+}
