@@ -179,7 +179,7 @@ fn point_gradient(
 /// Strain energy of the element [J] (as [`crate::element::strain_energy`]).
 pub fn strain_energy(rule: &ElementRule, sections: &[Section], q: &[f64; ELEMENT_DOF], volts: &[f64]) -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512vl") {
+    if wide_registers_available() {
         // SAFETY: the CPU has just been checked for the features the function is compiled with.
         return unsafe { strain_energy_wide_registers(rule, sections, q, volts) };
     }
@@ -239,11 +239,17 @@ pub fn internal_force(
     f: &mut [f64; ELEMENT_DOF],
 ) -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512vl") {
+    if wide_registers_available() {
         // SAFETY: the CPU has just been checked for the features the function is compiled with.
         return unsafe { internal_force_wide_registers(rule, sections, q, rate, volts, f) };
     }
     internal_force_body(rule, sections, q, rate, volts, f)
+}
+
+/// Whether the CPU runs the AVX-512VL copies of the kernels (the result is cached by std).
+#[cfg(target_arch = "x86_64")]
+fn wide_registers_available() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
 }
 
 /// [`internal_force`] compiled for AVX-512VL: the same four-lane instructions (so bitwise the
