@@ -302,21 +302,12 @@ fn add_bending_geometric(h: &mut Hessian, rx: &Vec3, ry: &Vec3, st: &StrainState
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::laminate::{Elasticity, Layer, Material};
+    use crate::laminate::{Layer, test_orthotropic};
 
     /// A section with membrane–bending coupling (an offset layer) and eigen-resultants, so that
     /// every term of the Hessian is exercised.
     fn coupled_section() -> Section {
-        let mat = Material {
-            name: "m".into(),
-            elasticity: Elasticity::Orthotropic {
-                e1_pa: 70e9,
-                e2_pa: 30e9,
-                nu12: 0.3,
-                g12_pa: 12e9,
-            },
-            density_kg_m3: 2000.0,
-        };
+        let mat = test_orthotropic();
         let mut s = Section::empty();
         s.add_layer(&Layer::new(&mat, 0.4, -0.002, 0.001));
         s.add_layer(&Layer::new(&mat, -0.9, 0.001, 0.0015));

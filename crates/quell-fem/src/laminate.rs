@@ -189,6 +189,22 @@ impl Section {
     }
 }
 
+/// An orthotropic test material (70 / 30 GPa, ν₁₂ 0.3, G₁₂ 12 GPa, 2000 kg/m³) that the kernel
+/// tests lay up at several angles, so that every stiffness term is nonzero.
+#[cfg(test)]
+pub(crate) fn test_orthotropic() -> Material {
+    Material {
+        name: "m".into(),
+        elasticity: Elasticity::Orthotropic {
+            e1_pa: 70e9,
+            e2_pa: 30e9,
+            nu12: 0.3,
+            g12_pa: 12e9,
+        },
+        density_kg_m3: 2000.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

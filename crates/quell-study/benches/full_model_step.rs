@@ -9,22 +9,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use quell_dynamics::MechanicalSystem;
 use quell_study::build::build_model;
 use quell_study::scenario::{Scenario, embedded};
-use quell_study::simulate::{InitialCondition, Simulation, SimulationSettings};
+use quell_study::simulate::{Simulation, SimulationSettings};
 
 fn benches(c: &mut Criterion) {
     let text = embedded::get("single-board").expect("embedded scenario");
     let scenario = Scenario::from_toml_str(text, "single-board").expect("valid scenario");
     let built = build_model(&scenario).expect("model builds");
-    let settings = SimulationSettings {
-        duration_s: 1e3,
-        dt_s: 1e-3,
-        rho_inf: 0.9,
-        substeps: 1,
-        initial: InitialCondition::Mode {
-            mode: 1,
-            peak_velocity_m_s: 0.005,
-        },
-    };
+    let settings = SimulationSettings::mode_free_vibration(1e3, 1, 0.005);
     let mut sim = Simulation::new(&built.model, &built.patches, &settings).expect("initial state");
     for _ in 0..10 {
         sim.step().expect("warm-up step");

@@ -111,6 +111,21 @@ pub struct TimeHistory {
 }
 
 impl SimulationSettings {
+    /// Free vibration with the velocity of mode `mode` (largest translational velocity
+    /// `peak_velocity_m_s`) at the DAQ rate: h = 1 ms, ρ∞ = 0.9, one substep.
+    pub fn mode_free_vibration(duration_s: f64, mode: usize, peak_velocity_m_s: f64) -> Self {
+        Self {
+            duration_s,
+            dt_s: 1e-3,
+            rho_inf: 0.9,
+            substeps: 1,
+            initial: InitialCondition::Mode {
+                mode,
+                peak_velocity_m_s,
+            },
+        }
+    }
+
     fn validate(&self) -> Result<usize, SimulationError> {
         let bad = |key, value, reason| Err(SimulationError::InvalidSetting { key, value, reason });
         if !(self.duration_s.is_finite() && self.duration_s > 0.0) {

@@ -5,7 +5,7 @@
 use quell_ident::{FreeDecayConfig, identify_free_decay};
 use quell_study::build::build_model;
 use quell_study::scenario::{Scenario, embedded};
-use quell_study::simulate::{InitialCondition, SimulationSettings, simulate};
+use quell_study::simulate::{SimulationSettings, simulate};
 
 /// Reference: the scenario's own setting ζ = 0.023 at f₁ (the paper's measured value for the
 /// single board, Eq. 75); the mass-and-stiffness split gives exactly ζ at f₁, so a pure mode-1
@@ -17,16 +17,7 @@ fn identified_damping_ratio_equals_configured_one() {
     assert!(source.contains("zeta = 0.023") && source.contains("frequency_hz = 2.3605"));
     let scenario = Scenario::from_toml_str(source, "single-board").unwrap();
     let built = build_model(&scenario).unwrap();
-    let settings = SimulationSettings {
-        duration_s: 4.0,
-        dt_s: 1e-3,
-        rho_inf: 0.9,
-        substeps: 1,
-        initial: InitialCondition::Mode {
-            mode: 1,
-            peak_velocity_m_s: 0.005,
-        },
-    };
+    let settings = SimulationSettings::mode_free_vibration(4.0, 1, 0.005);
     let history = simulate(&built.model, &built.patches, &settings, &|_| {}).unwrap();
     let tip = history.probe_names.iter().position(|n| n == "tip").unwrap();
     let z: Vec<f64> = history.probe_displacement_m[tip].iter().map(|u| u[2]).collect();

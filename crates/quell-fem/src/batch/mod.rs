@@ -176,35 +176,58 @@ fn point_gradient(
     (w, lanes::gradient(d, &st, &s_w))
 }
 
+/// What the element kernels read.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    rule: &'a ElementRule,
+    sections: &'a [Section],
+    q: &'a [f64; ELEMENT_DOF],
+    /// The element velocities and β [s] for the Kelvin–Voigt force.
+    rate: Option<(&'a [f64; ELEMENT_DOF], f64)>,
+    volts: &'a [f64],
+}
+
+/// Whether the CPU runs the AVX-512VL copies of the kernels (the result is cached by std):
+/// the same four-lane instructions, so bitwise the same results, but 32 vector registers
+/// instead of 16, which the kernels' live quantities need (with 16 they spill to the stack).
+#[cfg(target_arch = "x86_64")]
+fn wide_registers_available() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
+}
+
 /// Strain energy of the element [J] (as [`crate::element::strain_energy`]).
 pub fn strain_energy(rule: &ElementRule, sections: &[Section], q: &[f64; ELEMENT_DOF], volts: &[f64]) -> f64 {
+    let inputs = Inputs {
+        rule,
+        sections,
+        q,
+        rate: None,
+        volts,
+    };
     #[cfg(target_arch = "x86_64")]
     if wide_registers_available() {
         // SAFETY: the CPU has just been checked for the features the function is compiled with.
-        return unsafe { strain_energy_wide_registers(rule, sections, q, volts) };
+        return unsafe { strain_energy_wide_registers(&inputs) };
     }
-    strain_energy_body(rule, sections, q, volts)
+    strain_energy_body(&inputs)
 }
 
-/// [`strain_energy`] with 32 vector registers (see [`internal_force_wide_registers`]).
+/// [`strain_energy_body`] compiled for AVX-512VL ([`wide_registers_available`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
-fn strain_energy_wide_registers(
-    rule: &ElementRule,
-    sections: &[Section],
-    q: &[f64; ELEMENT_DOF],
-    volts: &[f64],
-) -> f64 {
-    strain_energy_body(rule, sections, q, volts)
+fn strain_energy_wide_registers(inputs: &Inputs<'_>) -> f64 {
+    strain_energy_body(inputs)
 }
 
 #[inline(always)]
-fn strain_energy_body(
-    rule: &ElementRule,
-    sections: &[Section],
-    q: &[f64; ELEMENT_DOF],
-    volts: &[f64],
-) -> f64 {
+fn strain_energy_body(inputs: &Inputs<'_>) -> f64 {
+    let Inputs {
+        rule,
+        sections,
+        q,
+        volts,
+        ..
+    } = *inputs;
     let mut energy = f64x4::ZERO;
     let mut add = |sec: &Section, d: &[V3; SLOT_COUNT], weight_m2: f64x4| {
         let st = lanes::strains(d);
@@ -238,45 +261,37 @@ pub fn internal_force(
     volts: &[f64],
     f: &mut [f64; ELEMENT_DOF],
 ) -> f64 {
+    let inputs = Inputs {
+        rule,
+        sections,
+        q,
+        rate,
+        volts,
+    };
     #[cfg(target_arch = "x86_64")]
     if wide_registers_available() {
         // SAFETY: the CPU has just been checked for the features the function is compiled with.
-        return unsafe { internal_force_wide_registers(rule, sections, q, rate, volts, f) };
+        return unsafe { internal_force_wide_registers(&inputs, f) };
     }
-    internal_force_body(rule, sections, q, rate, volts, f)
+    internal_force_body(&inputs, f)
 }
 
-/// Whether the CPU runs the AVX-512VL copies of the kernels (the result is cached by std).
-#[cfg(target_arch = "x86_64")]
-fn wide_registers_available() -> bool {
-    std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl")
-}
-
-/// [`internal_force`] compiled for AVX-512VL: the same four-lane instructions (so bitwise the
-/// same results), but with 32 vector registers instead of 16, which the kernel's live
-/// quantities need (with 16 it spills to the stack).
+/// [`internal_force_body`] compiled for AVX-512VL ([`wide_registers_available`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
-fn internal_force_wide_registers(
-    rule: &ElementRule,
-    sections: &[Section],
-    q: &[f64; ELEMENT_DOF],
-    rate: Option<(&[f64; ELEMENT_DOF], f64)>,
-    volts: &[f64],
-    f: &mut [f64; ELEMENT_DOF],
-) -> f64 {
-    internal_force_body(rule, sections, q, rate, volts, f)
+fn internal_force_wide_registers(inputs: &Inputs<'_>, f: &mut [f64; ELEMENT_DOF]) -> f64 {
+    internal_force_body(inputs, f)
 }
 
 #[inline(always)]
-fn internal_force_body(
-    rule: &ElementRule,
-    sections: &[Section],
-    q: &[f64; ELEMENT_DOF],
-    rate: Option<(&[f64; ELEMENT_DOF], f64)>,
-    volts: &[f64],
-    f: &mut [f64; ELEMENT_DOF],
-) -> f64 {
+fn internal_force_body(inputs: &Inputs<'_>, f: &mut [f64; ELEMENT_DOF]) -> f64 {
+    let Inputs {
+        rule,
+        sections,
+        q,
+        rate,
+        volts,
+    } = *inputs;
     let mut acc = [[f64x4::ZERO; 3]; SHAPE_COUNT];
     let mut energy = f64x4::ZERO;
     let context = |section: usize| {

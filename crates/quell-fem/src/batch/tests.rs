@@ -4,29 +4,16 @@
 use super::*;
 use crate::element;
 use crate::kernel;
-use crate::laminate::{Elasticity, Layer, Material};
+use crate::laminate::{Layer, test_orthotropic};
 use crate::shape;
-
-fn material() -> Material {
-    Material {
-        name: "m".into(),
-        elasticity: Elasticity::Orthotropic {
-            e1_pa: 70e9,
-            e2_pa: 30e9,
-            nu12: 0.3,
-            g12_pa: 12e9,
-        },
-        density_kg_m3: 2000.0,
-    }
-}
 
 /// Two sections: a symmetric base plate and an offset, voltage-driven layer with eigen
 /// resultants (membrane–bending coupling), so every term is exercised.
 fn sections() -> Vec<Section> {
     let mut base = Section::empty();
-    base.add_layer(&Layer::new(&material(), 0.0, -0.0005, 0.0005));
+    base.add_layer(&Layer::new(&test_orthotropic(), 0.0, -0.0005, 0.0005));
     let mut patch = Section::empty();
-    patch.add_layer(&Layer::new(&material(), 0.4, 0.0005, 0.0008));
+    patch.add_layer(&Layer::new(&test_orthotropic(), 0.4, 0.0005, 0.0008));
     patch.initial_resultants = [1e3, -2e3, 5e2, 3.0, -1.0, 2.0];
     patch.voltage_channel = Some(0);
     patch.resultants_per_volt = [-2.0, -0.5, 0.1, -1e-3, -2e-4, 0.0];
@@ -246,12 +233,17 @@ fn wide_register_copies_are_bitwise_the_portable_kernels() {
     let rule = rule();
     let (mut f, mut f_body) = ([0.0; ELEMENT_DOF], [0.0; ELEMENT_DOF]);
     let u = internal_force(&rule, &sections, &q, Some((&v, 2.5e-3)), &VOLTS, &mut f);
-    let u_body = internal_force_body(&rule, &sections, &q, Some((&v, 2.5e-3)), &VOLTS, &mut f_body);
+    let inputs = Inputs {
+        rule: &rule,
+        sections: &sections,
+        q: &q,
+        rate: Some((&v, 2.5e-3)),
+        volts: &VOLTS,
+    };
+    let u_body = internal_force_body(&inputs, &mut f_body);
     assert_eq!(u.to_bits(), u_body.to_bits());
     assert!(f.iter().zip(&f_body).all(|(a, b)| a.to_bits() == b.to_bits()));
     let e = strain_energy(&rule, &sections, &q, &VOLTS);
-    assert_eq!(
-        e.to_bits(),
-        strain_energy_body(&rule, &sections, &q, &VOLTS).to_bits()
-    );
+    let without_rate = Inputs { rate: None, ..inputs };
+    assert_eq!(e.to_bits(), strain_energy_body(&without_rate).to_bits());
 }

@@ -115,66 +115,52 @@ impl NodeMass {
 
 #[cfg(test)]
 mod tests {
-    use crate::Model;
-    use crate::laminate::{Elasticity, Material};
-    use crate::spec::{Edge, ModelSpec, PanelPoint, PanelSpec, PointMassSpec, SupportKind, SupportSpec};
+    use super::*;
+    use quell_dynamics::sparse::{from_triplets, mul_add};
 
-    /// A clamped 3 × 2 panel with a point mass off the nodes.
-    fn model() -> Model {
-        let spec = ModelSpec {
-            materials: vec![Material {
-                name: "m".into(),
-                elasticity: Elasticity::Isotropic {
-                    youngs_modulus_pa: 70e9,
-                    poisson_ratio: 0.3,
-                },
-                density_kg_m3: 2700.0,
-            }],
-            panels: vec![PanelSpec {
-                name: "p".into(),
-                length_m: 0.3,
-                width_m: 0.2,
-                thickness_m: 0.001,
-                material: 0,
-                elements: [3, 2],
-                origin_m: [0.0; 3],
-                x_axis: [1.0, 0.0, 0.0],
-                y_axis: [0.0, 1.0, 0.0],
-            }],
-            supports: vec![SupportSpec {
-                panel: 0,
-                edge: Edge::XMin,
-                kind: SupportKind::Clamped,
-            }],
-            point_masses: vec![PointMassSpec {
-                at: PanelPoint {
-                    panel: 0,
-                    at_m: [0.23, 0.07],
-                },
-                mass_kg: 0.05,
-            }],
-            ..Default::default()
-        };
-        Model::build(&spec).expect("valid model")
+    /// Entry (a, b) of a symmetric 8 × 8 scalar mass over two nodes (4 vectors each).
+    fn scalar(a: usize, b: usize) -> f64 {
+        let (i, j) = (a.min(b), a.max(b));
+        if i == j {
+            2.0 + i as f64
+        } else {
+            0.1 * ((i + 3 * j) as f64).sin()
+        }
     }
 
-    /// Reference: the product with the assembled sparse M.
+    /// m ⊗ I₃ over two nodes, optionally with one entry coupling x to y.
+    fn expanded(coupled: bool) -> SparseMatrix {
+        let mut t = Vec::new();
+        for a in 0..8 {
+            for b in 0..8 {
+                for c in 0..3 {
+                    t.push((3 * a + c, 3 * b + c, scalar(a, b)));
+                }
+            }
+        }
+        if coupled {
+            t.push((0, 1, 1e-3));
+        }
+        from_triplets(24, 24, &t)
+    }
+
+    /// Reference: the product with the expanded sparse matrix.
     #[test]
     fn node_blocks_reproduce_the_sparse_product() {
-        let model = model();
-        assert!(
-            model.node_mass.is_some(),
-            "the clamped panel's M is m ⊗ I₃ on whole nodes"
-        );
-        let n = model.free_dof();
-        let x: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
-        let mut fast = vec![1.0; n];
-        let mut reference = vec![1.0; n];
-        model.mass_mul_add(&x, -2.5, &mut fast);
-        quell_dynamics::sparse::mul_add(&model.mass, &x, -2.5, &mut reference);
-        let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let m = expanded(false);
+        let blocks = NodeMass::from_matrix(&m).expect("m ⊗ I₃ on whole nodes");
+        let x: Vec<f64> = (0..24).map(|k| (k as f64 * 0.37).sin()).collect();
+        let (mut fast, mut reference) = (vec![1.0; 24], vec![1.0; 24]);
+        blocks.mul_add(&x, -2.5, &mut fast);
+        mul_add(&m, &x, -2.5, &mut reference);
         for (a, b) in fast.iter().zip(&reference) {
-            assert!((a - b).abs() <= 1e-14 * scale, "{a} vs {b}");
+            assert!((a - b).abs() <= 1e-14 * 10.0, "{a} vs {b}");
         }
+    }
+
+    /// A matrix that couples components is not taken for m ⊗ I₃.
+    #[test]
+    fn a_coupled_matrix_is_refused() {
+        assert!(NodeMass::from_matrix(&expanded(true)).is_none());
     }
 }

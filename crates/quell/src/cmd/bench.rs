@@ -14,7 +14,7 @@ use quell_study::analysis::solve_modes;
 use quell_study::build::build_model;
 use quell_study::plant::{Plant, StateSpacePlant};
 use quell_study::reduced::{ReducedModelConfig, reduced_model};
-use quell_study::simulate::{InitialCondition, Simulation, SimulationSettings};
+use quell_study::simulate::{Simulation, SimulationSettings};
 use serde_json::json;
 
 use crate::exit::{Failure, Outcome};
@@ -74,16 +74,7 @@ struct FullModelTimings {
 fn full_model_timings() -> Result<FullModelTimings, Failure> {
     let scenario = super::scenarios::load("single-board")?;
     let built = build_model(&scenario).map_err(Failure::input)?;
-    let settings = SimulationSettings {
-        duration_s: 1.0,
-        dt_s: 1e-3,
-        rho_inf: 0.9,
-        substeps: 1,
-        initial: InitialCondition::Mode {
-            mode: 1,
-            peak_velocity_m_s: 0.005,
-        },
-    };
+    let settings = SimulationSettings::mode_free_vibration(1.0, 1, 0.005);
     let tip = built
         .model
         .probes()
