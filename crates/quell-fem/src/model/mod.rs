@@ -35,8 +35,9 @@ const ELEMENTS_PER_TASK: usize = 32;
 
 /// Fewest elements for which the residual is evaluated in parallel. Below, the hand-over to
 /// the thread pool (a futex wake-up and a wait, tens of µs per call) costs more than the
-/// second core saves: on the 8 × 6 single board (48 elements, 25 µs sequential) a 2-thread
-/// residual made `quell simulate` about 15 % slower.
+/// second core saves: on the 8 × 6 single board (48 elements, ≈ 28 µs sequential) a 2-thread
+/// residual made the time stepping 15–100 % slower, whether or not the loop ran inside the
+/// pool.
 const PARALLEL_RESIDUAL_ELEMENTS: usize = 192;
 
 /// One applied load: its generalized force at factor 1 (constant part, full vector; empty if
