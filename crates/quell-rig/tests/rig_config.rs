@@ -63,6 +63,7 @@ fn the_free_test_split_at_the_release_reproduces_the_whole_run() {
         ki: 0.01,
         kd: 0.03,
         filter_n_rad_s: 300.0,
+        rolloff: None,
     };
     let test = TestKind::Free {
         excite_cycles: 5,

@@ -44,8 +44,9 @@ fn summary(stable: bool, radius: f64, gm: Option<f64>, pm: Option<f64>) -> LoopS
 
 #[test]
 fn violation_sums_the_shortfalls_as_written() {
-    // Mode 2 loses half its damping: 0.5 − 0.2 over the tolerance; GM 3 of 6 dB: 0.5; PM 15
-    // of 30°: 0.5; mode 1 gains damping: 0. Total 1.3.
+    // Each missed limit costs 1 + its relative shortfall. Mode 2 loses half its damping:
+    // 1 + (0.5 − 0.2) over the tolerance; GM 3 of 6 dB: 1 + 0.5; PM 15 of 30°: 1 + 0.5; mode 1
+    // gains damping: 0. Total 4.3.
     let limits = LoopLimits {
         min_gain_margin_db: 6.0,
         min_phase_margin_deg: 30.0,
@@ -54,7 +55,7 @@ fn violation_sums_the_shortfalls_as_written() {
     };
     let s = summary(true, 0.999, Some(3.0), Some(15.0));
     assert!(
-        (limits.violation(&s) - 1.3).abs() < 1e-12,
+        (limits.violation(&s) - 4.3).abs() < 1e-12,
         "{}",
         limits.violation(&s)
     );
@@ -63,7 +64,12 @@ fn violation_sums_the_shortfalls_as_written() {
         damping_loss_tolerance: 1.0,
         ..limits
     };
-    assert!((lenient.violation(&s) - 1.0).abs() < 1e-12);
+    assert!((lenient.violation(&s) - 3.0).abs() < 1e-12);
+    // A limit met exactly costs nothing; missed by a hair, at least 1.
+    let at_limit = summary(true, 0.999, Some(6.0), Some(30.0));
+    assert_eq!(lenient.violation(&at_limit), 0.0);
+    let hair = summary(true, 0.999, Some(6.0 - 1e-9), Some(30.0));
+    assert!(lenient.violation(&hair) >= 1.0);
     // Unstable with spectral radius 1.01: 1 + 100·0.01 more; infinite GM and no gain
     // crossover add nothing.
     let u = summary(false, 1.01, None, None);

@@ -96,6 +96,68 @@ fn the_initial_pid_identifies_the_mode_and_keeps_the_gains_in_bounds() {
 }
 
 #[test]
+fn the_initial_pid_is_designed_on_the_unit_gain_h_in_mm_as_the_paper() {
+    // Issue 13 item 2: the paper's Simulink loop works in mm (Eq. 80, r = 125 mm), so the design
+    // plant is Eq. 67's H(s) = ωₙ²/(s² + 2ζωₙs + ωₙ²) with unit static gain in mm per DAQ volt,
+    // not H(s) over the laser's 0.04 V/mm. Independent calculation (the phase-margin condition
+    // written out by hand, complex arithmetic only): at the design crossover ω_c,
+    //   C(jω_c)·H(jω_c) = e^{j(−180° + 60°)},   C(s) = P + I/s + D·N·s/(s + N),
+    //   N = 10·ω_c, I = P·ω_c/10,
+    // i.e. with C(jω) = a + jb, α = Nω²/(N² + ω²), β = N²ω/(N² + ω²):
+    //   P + α·D = a,   β·D − P/10 = b.
+    let rig = rig(vec![mode(2.36, 0.023, 3e-5, 2e-4, 1.0, 200.0)]);
+    let test = TestKind::Free {
+        excite_cycles: 20,
+        record_s: 23.0,
+    };
+    let init = initial_pid(&rig, &test, &InitialPidConfig::default()).unwrap();
+    let (num, den) = (&init.identified.transfer_num, &init.identified.transfer_den);
+    assert_eq!(num.len(), 1);
+    assert!(
+        (num[0] / den[2] - 1.0).abs() < 1e-12,
+        "unit static gain: {num:?} / {den:?}"
+    );
+    let (zeta, wn) = (
+        init.identified.damping_ratio,
+        init.identified.natural_frequency_rad_s,
+    );
+    let w = init.crossover_rad_s;
+    // H(jω) = ωₙ²/((ωₙ² − ω²) + j·2ζωₙω), by hand.
+    let (hr, hi) = (wn * wn - w * w, 2.0 * zeta * wn * w);
+    let h_mod2 = (hr * hr + hi * hi) / (wn * wn * wn * wn);
+    let (h_re, h_im) = (hr / (wn * wn) / h_mod2, -hi / (wn * wn) / h_mod2);
+    let phase = (-180.0_f64 + 60.0).to_radians();
+    let (t_re, t_im) = (phase.cos(), phase.sin());
+    // C = target / H.
+    let hm2 = h_re * h_re + h_im * h_im;
+    let (a, b) = (
+        (t_re * h_re + t_im * h_im) / hm2,
+        (t_im * h_re - t_re * h_im) / hm2,
+    );
+    let n = 10.0 * w;
+    let alpha = n * w * w / (n * n + w * w);
+    let beta = n * n * w / (n * n + w * w);
+    // P + αD = a, −P/10 + βD = b.
+    let det = beta + alpha / 10.0;
+    let d = (b + a / 10.0) / det;
+    let p = a - alpha * d;
+    let i = p * w / 10.0;
+    eprintln!(
+        "by hand: P {p}, I {i}, D {d}, N {n}; initial PID {:?}, N {}",
+        init.gains, init.filter_n_rad_s
+    );
+    for (got, want) in init.gains.iter().zip([p, i, d]) {
+        assert!(
+            (got / want - 1.0).abs() < 1e-6,
+            "{:?} vs {:?}",
+            init.gains,
+            [p, i, d]
+        );
+    }
+    assert!((init.filter_n_rad_s / n - 1.0).abs() < 1e-12);
+}
+
+#[test]
 fn the_ga_is_bitwise_identical_with_one_and_two_threads() {
     let rig = two_mode_rig();
     let init = initial_pid(&rig, &free(), &InitialPidConfig::default()).unwrap();

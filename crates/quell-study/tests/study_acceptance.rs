@@ -3,8 +3,11 @@
 //! PID's free-vibration settling at most 40 % of the uncontrolled one, the sine residual
 //! reduced by at least 60 %, no sample outside a driven patch's rated window, the tuned PID no
 //! worse than the initial PID on the GA objective, and the reduced and full nonlinear models
-//! agreeing on the tuned PID's settling time within 10 %. The numbers are the study's own; the
-//! targets are the issue's.
+//! agreeing on the tuned PID's settling time within 10 %; and (issue 13) the tuned loop stable
+//! with GM ≥ 6 dB and PM ≥ 30°, no closed-loop mode more than 5 % less damped than open loop,
+//! the mode of the opposite modal sign (single board 14.58 Hz, double board 2.83 Hz) more
+//! damped, and noise no worse than no control. The numbers are the study's own; the targets
+//! are the issue's.
 
 use quell_scenario::{Scenario, embedded};
 use quell_study::job::{JobConfig, StudyResult, run_study};
@@ -87,6 +90,19 @@ fn assert_targets(r: &StudyResult) {
         "{}: {s:?}",
         r.scenario
     );
+    // Issue 13: no closed-loop mode less damped than open loop, with the tolerance the study
+    // states (5 % of the mode's open-loop damping ratio, `tuning.loop.damping_loss_tolerance`).
+    for (k, m) in s.modes.iter().enumerate() {
+        assert!(
+            m.closed_damping_ratio >= 0.95 * m.open_damping_ratio,
+            "{}: mode {} ({:.3} Hz) ζ {:.4} → {:.4}",
+            r.scenario,
+            k + 1,
+            m.open_frequency_hz,
+            m.open_damping_ratio,
+            m.closed_damping_ratio
+        );
+    }
     let (noise_none, noise_tuned) = (summary(r, "noise", "none"), summary(r, "noise", "tuned_pid"));
     assert!(
         noise_tuned.residual_amplitude_m <= noise_none.residual_amplitude_m,
@@ -100,6 +116,29 @@ fn assert_targets(r: &StudyResult) {
         "{}: {:?}",
         r.scenario,
         r.checks
+    );
+}
+
+/// Issue 13: the mode at `frequency_hz` whose modal sign at the laser is opposite to mode 1's
+/// (a plain PID's derivative takes damping from it) gains damping under the tuned controller.
+fn assert_opposite_sign_mode_gains_damping(r: &StudyResult, frequency_hz: f64) {
+    let tuned_loop = r
+        .closed_loop
+        .iter()
+        .find(|l| l.controller == "tuned_pid")
+        .expect("the tuned PID's loop");
+    let m = tuned_loop
+        .summary
+        .modes
+        .iter()
+        .find(|m| (m.open_frequency_hz - frequency_hz).abs() < 0.02 * frequency_hz)
+        .unwrap_or_else(|| panic!("{}: no mode near {frequency_hz} Hz", r.scenario));
+    assert!(
+        m.closed_damping_ratio > m.open_damping_ratio,
+        "{}: {frequency_hz} Hz mode ζ {:.4} → {:.4}",
+        r.scenario,
+        m.open_damping_ratio,
+        m.closed_damping_ratio
     );
 }
 
@@ -122,6 +161,7 @@ fn assert_confirmed(r: &StudyResult) {
 fn single_board_study_meets_its_targets_and_the_full_model_confirms_it() {
     let r = study("single-board");
     assert_targets(&r);
+    assert_opposite_sign_mode_gains_damping(&r, 14.58);
     assert_confirmed(&r);
 }
 
@@ -129,5 +169,6 @@ fn single_board_study_meets_its_targets_and_the_full_model_confirms_it() {
 fn double_board_study_meets_its_targets_and_the_full_model_confirms_it() {
     let r = study("double-board");
     assert_targets(&r);
+    assert_opposite_sign_mode_gains_damping(&r, 2.83);
     assert_confirmed(&r);
 }

@@ -108,22 +108,11 @@ pub fn analyze_loop(
     delay_samples: usize,
 ) -> Result<ClosedLoopAnalysis> {
     let sampled = SampledLoop::new(plant, controller, delay_samples)?;
-    let t = sampled.sample_time_s;
     let poles = eigenvalues(sampled.closed_loop(1.0)?.a())?;
-    let modes = sampled
-        .track_plant_modes()?
-        .into_iter()
-        .filter_map(|(open, closed)| {
-            Some(ModeChange {
-                open_loop: PoleMode::of_pole(open, t)?,
-                closed_loop: PoleMode::of_pole(closed, t)?,
-            })
-        })
-        .collect();
     Ok(ClosedLoopAnalysis {
-        sample_time_s: t,
+        sample_time_s: sampled.sample_time_s,
         poles,
-        modes,
+        modes: sampled.mode_changes()?,
         margins: sampled.margins()?,
     })
 }
@@ -204,12 +193,19 @@ impl SampledPlant {
         grid.sort_by(|a, b| a.0.total_cmp(&b.0));
         grid.dedup_by(|a, b| a.0 == b.0);
         let t = self.sample_time_s;
+        // The added points' responses once each (the margins read every grid point twice).
+        for point in grid.iter_mut().filter(|p| p.1.is_none()) {
+            point.1 = Some(self.hessenberg.at(domain.frequency_point(point.0)));
+        }
+        // A grid point's response, if x is one (ω recovered from arg x may round to either
+        // side of the grid value, so both neighbours are tried).
         let cached = |x: C64| -> Option<C64> {
             let w = x.arg() / t;
-            let k = grid.partition_point(|g| g.0 < w).min(grid.len() - 1);
-            grid[k]
-                .1
-                .filter(|_| (grid[k].0 - w).abs() <= 1e-12 * w.abs().max(1.0))
+            let k = grid.partition_point(|g| g.0 < w);
+            [k.saturating_sub(1), k.min(grid.len() - 1)]
+                .into_iter()
+                .find(|&i| (grid[i].0 - w).abs() <= 1e-12 * w.abs().max(1.0))
+                .and_then(|i| grid[i].1)
         };
         let frequencies: Vec<f64> = grid.iter().map(|g| g.0).collect();
         let margins = margins_on_grid(domain, &frequencies, |x| {
@@ -217,6 +213,28 @@ impl SampledPlant {
             (g * controller.eval(x), C64::new(1.0, 0.0))
         });
         Ok((poles, margins))
+    }
+}
+
+impl SampledPlant {
+    /// The closed loop with the discrete `controller` as [`analyze_loop`] gives it (poles,
+    /// every plant mode followed from open to closed loop), with the margins from
+    /// [`Self::poles_and_margins`] on the plant's cached grid instead of a fresh one (the same
+    /// crossovers to the grids' resolution, at a fraction of the cost: what a tuner needs per
+    /// candidate).
+    pub fn analyze(&self, controller: &TransferFunction) -> Result<ClosedLoopAnalysis> {
+        let (poles, margins) = self.poles_and_margins(controller)?;
+        let looped = SampledLoop {
+            plant: self.plant.clone(),
+            controller: controller.to_ss()?,
+            sample_time_s: self.sample_time_s,
+        };
+        Ok(ClosedLoopAnalysis {
+            sample_time_s: self.sample_time_s,
+            poles,
+            modes: looped.mode_changes()?,
+            margins,
+        })
     }
 }
 
@@ -257,6 +275,21 @@ impl SampledLoop {
             controller: controller.clone(),
             sample_time_s: t,
         })
+    }
+
+    /// Every oscillatory plant mode followed from open to closed loop.
+    fn mode_changes(&self) -> Result<Vec<ModeChange>> {
+        let t = self.sample_time_s;
+        Ok(self
+            .track_plant_modes()?
+            .into_iter()
+            .filter_map(|(open, closed)| {
+                Some(ModeChange {
+                    open_loop: PoleMode::of_pole(open, t)?,
+                    closed_loop: PoleMode::of_pole(closed, t)?,
+                })
+            })
+            .collect())
     }
 
     /// The closed loop with the controller's output scaled by `gain`, state [plant; controller].
@@ -402,28 +435,33 @@ impl Response {
     /// The response at x (infinite if x is an eigenvalue).
     fn at(&self, x: C64) -> C64 {
         let n = self.b.len();
-        let mut m: Vec<Vec<C64>> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| if i == j { x } else { C64::new(0.0, 0.0) } - self.h[(i, j)])
-                    .collect()
-            })
-            .collect();
+        // xI − H row-major in one buffer; pivots compared by |·|² (the same order as |·|,
+        // without a square root per comparison).
+        let mut m: Vec<C64> = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                m.push(if i == j { x } else { C64::new(0.0, 0.0) } - self.h[(i, j)]);
+            }
+        }
         let mut v: Vec<C64> = self.b.iter().map(|&b| C64::new(b, 0.0)).collect();
         // Gaussian elimination with partial pivoting; only row k + 1 has an entry below the
-        // diagonal in column k.
+        // diagonal in column k (entries left of column k are not read again).
         for k in 0..n.saturating_sub(1) {
-            if m[k + 1][k].norm() > m[k][k].norm() {
-                m.swap(k, k + 1);
+            let (r, s) = (k * n, (k + 1) * n);
+            if m[s + k].norm_sqr() > m[r + k].norm_sqr() {
+                for j in k..n {
+                    m.swap(r + j, s + j);
+                }
                 v.swap(k, k + 1);
             }
-            if m[k][k].norm() == 0.0 {
+            let pivot = m[r + k];
+            if pivot.re == 0.0 && pivot.im == 0.0 {
                 continue;
             }
-            let l = m[k + 1][k] / m[k][k];
-            let (upper, lower) = m.split_at_mut(k + 1);
-            for (a, &b) in lower[0][k..].iter_mut().zip(&upper[k][k..]) {
-                *a -= l * b;
+            let l = m[s + k] / pivot;
+            for j in k..n {
+                let b = m[r + j];
+                m[s + j] -= l * b;
             }
             let vk = v[k];
             v[k + 1] -= l * vk;
@@ -431,9 +469,9 @@ impl Response {
         for k in (0..n).rev() {
             let mut s = v[k];
             for j in k + 1..n {
-                s -= m[k][j] * v[j];
+                s -= m[k * n + j] * v[j];
             }
-            v[k] = s / m[k][k];
+            v[k] = s / m[k * n + k];
         }
         let y: C64 = self.c.iter().zip(&v).map(|(&c, &vi)| vi * c).sum();
         y + self.d

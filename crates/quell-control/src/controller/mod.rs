@@ -7,11 +7,13 @@ mod biquad;
 mod output;
 mod pid;
 mod ppf;
+mod rolloff;
 mod velocity;
 
 pub use output::{OutputLimits, OutputStage, Saturation};
 pub use pid::{AntiWindup, Derivative, IntegrationMethod, Pid, PidConfig};
 pub use ppf::{Ppf, PpfConfig};
+pub use rolloff::Rolloff;
 pub use velocity::{VelocityFeedback, VelocityFeedbackConfig};
 
 /// A discrete-time single-input single-output controller running at a fixed sample time T.

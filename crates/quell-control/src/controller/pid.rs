@@ -3,7 +3,8 @@
 //! with Simulink's discretisations of the integrator and of the derivative filter (forward
 //! Euler, backward Euler, trapezoidal), an ideal-derivative option (backward difference
 //! D·(1 − z⁻¹)/T), output saturation with back-calculation or clamping anti-windup, and an
-//! optional output rate limit.
+//! optional output rate limit, and an optional second-order low-pass roll-off R(z) on the
+//! error ([`Rolloff`]; the controller is then C(z)·R(z)).
 //!
 //! With α(z) = T(b₀z + b₁)/(z − 1) the chosen approximation of 1/s ((b₀, b₁) = (0, 1) forward
 //! Euler, (1, 0) backward Euler, (½, ½) trapezoidal), the discrete controller is
@@ -11,8 +12,9 @@
 //! back-calculation signal K_b(u_k − v_k) (v the unconstrained output) is integrated by forward
 //! Euler for every method, which avoids an algebraic loop.
 
+use super::biquad::Biquad;
 use super::output::{OutputLimits, OutputStage, Saturation};
-use super::{Controller, check_finite, check_positive};
+use super::{Controller, Rolloff, check_finite, check_positive};
 use crate::error::{ControlError, Result};
 use crate::lti::{Domain, TransferFunction};
 
@@ -92,6 +94,8 @@ pub struct PidConfig {
     pub rate_limit_per_s: Option<f64>,
     /// Anti-windup scheme (active only with finite limits or a rate limit).
     pub anti_windup: AntiWindup,
+    /// Low-pass roll-off on the error ahead of the PID; `None` (the default): the plain PID.
+    pub rolloff: Option<Rolloff>,
 }
 
 impl PidConfig {
@@ -111,11 +115,21 @@ impl PidConfig {
             limits: OutputLimits::UNLIMITED,
             rate_limit_per_s: None,
             anti_windup: AntiWindup::BackCalculation { gain_per_s: None },
+            rolloff: None,
         }
     }
 
-    /// The continuous controller P + I/s + D·N·s/(s + N) (or P + I/s + D·s if ideal).
+    /// The continuous controller P + I/s + D·N·s/(s + N) (or P + I/s + D·s if ideal), times
+    /// R(s) with a roll-off.
     pub fn continuous_tf(&self) -> Result<TransferFunction> {
+        let pid = self.continuous_pid_tf()?;
+        match &self.rolloff {
+            Some(r) => pid.series(&r.continuous_tf()?),
+            None => Ok(pid),
+        }
+    }
+
+    fn continuous_pid_tf(&self) -> Result<TransferFunction> {
         let c = Domain::Continuous;
         let mut tf = TransferFunction::gain(self.kp, c)?;
         if self.ki != 0.0 {
@@ -134,8 +148,16 @@ impl PidConfig {
     }
 
     /// The discrete controller C(z) = P + I·α_I(z) + D·N/(1 + N·α_F(z)) that the recursion
-    /// implements while no limit is active.
+    /// implements while no limit is active, times R(z) with a roll-off.
     pub fn discrete_tf(&self) -> Result<TransferFunction> {
+        let pid = self.discrete_pid_tf()?;
+        match &self.rolloff {
+            Some(r) => pid.series(&r.discrete_tf(self.sample_time_s)?),
+            None => Ok(pid),
+        }
+    }
+
+    fn discrete_pid_tf(&self) -> Result<TransferFunction> {
         let t = self.sample_time_s;
         let z = Domain::discrete(t)?;
         let mut tf = TransferFunction::gain(self.kp, z)?;
@@ -201,6 +223,9 @@ impl PidConfig {
                 });
             }
         }
+        if let Some(r) = &self.rolloff {
+            r.validate(self.sample_time_s)?;
+        }
         let kb = self.back_calculation_gain_per_s();
         if !(kb.is_finite() && kb >= 0.0 && kb * self.sample_time_s < 2.0) {
             return Err(ControlError::InvalidParameter {
@@ -227,6 +252,7 @@ pub struct Pid {
     integrator: f64,
     e_prev: f64,
     d_prev: f64,
+    rolloff: Option<Biquad>,
     stage: OutputStage,
 }
 
@@ -254,6 +280,7 @@ impl Pid {
             integrator: 0.0,
             e_prev: 0.0,
             d_prev: 0.0,
+            rolloff: config.rolloff.map(|r| r.biquad(t)),
             stage: OutputStage::new(config.limits, config.rate_limit_per_s, t)?,
         })
     }
@@ -279,11 +306,18 @@ impl Controller for Pid {
         self.integrator = 0.0;
         self.e_prev = 0.0;
         self.d_prev = 0.0;
+        if let Some(r) = &mut self.rolloff {
+            r.reset();
+        }
         self.stage.reset();
     }
 
     fn update(&mut self, setpoint: f64, measurement: f64) -> f64 {
-        let e = setpoint - measurement;
+        let raw = setpoint - measurement;
+        let e = match &mut self.rolloff {
+            Some(r) => r.step(raw),
+            None => raw,
+        };
         let d = self.d_gain * (e - self.e_prev) + self.d_pole * self.d_prev;
         let pd = self.config.kp * e + d;
         let mut unconstrained = pd + self.integrator + self.int_now * e;

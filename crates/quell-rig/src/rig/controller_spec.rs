@@ -6,7 +6,7 @@
 use std::str::FromStr;
 
 use quell_control::controller::{
-    Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, Ppf, PpfConfig,
+    Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, Ppf, PpfConfig, Rolloff,
     VelocityFeedback, VelocityFeedbackConfig,
 };
 use serde::{Deserialize, Serialize};
@@ -54,6 +54,43 @@ impl FromStr for ControllerKind {
     }
 }
 
+/// The optional second-order low-pass roll-off in series with a PID, on its error:
+/// R(s) = ω_r²/(s² + 2ζ_r·ω_r·s + ω_r²) with ω_r = 2π·`frequency_hz`
+/// ([`quell_control::controller::Rolloff`]). Without it a PID is the paper's
+/// P + I/s + D·N·s/(s + N).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RolloffSpec {
+    /// Corner f_r \[Hz\], below the DAQ's Nyquist frequency.
+    pub frequency_hz: f64,
+    /// Damping ratio ζ_r \[1\], > 0 (1/√2: Butterworth).
+    pub damping_ratio: f64,
+}
+
+impl RolloffSpec {
+    /// The filter in quell-control's terms.
+    pub fn law(&self) -> Rolloff {
+        Rolloff {
+            frequency_rad_s: std::f64::consts::TAU * self.frequency_hz,
+            damping_ratio: self.damping_ratio,
+        }
+    }
+
+    /// Checks f_r > 0 below the Nyquist frequency 1/(2T) and ζ_r > 0; keys `{prefix}.frequency_hz`
+    /// and `{prefix}.damping_ratio`.
+    pub fn validate(&self, prefix: &str, sample_time_s: f64) -> Result<(), ConfigError> {
+        let nyquist_hz = 0.5 / sample_time_s;
+        if !(self.frequency_hz.is_finite() && self.frequency_hz > 0.0 && self.frequency_hz < nyquist_hz) {
+            return Err(ConfigError::new(
+                format!("{prefix}.frequency_hz"),
+                self.frequency_hz,
+                format!("must lie in (0, {nyquist_hz}) Hz, below the DAQ's Nyquist frequency"),
+            ));
+        }
+        ConfigError::positive(&format!("{prefix}.damping_ratio"), self.damping_ratio)?;
+        Ok(())
+    }
+}
+
 /// A controller with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
@@ -61,7 +98,8 @@ pub enum ControllerSpec {
     /// No control.
     None,
     /// Simulink-form PID P + I/s + D·N·s/(s + N) on e = 0 − y, with trapezoidal integrator and
-    /// filter (as the tuner's controllers), no output limits (the DAQ and the amplifier limit).
+    /// filter (as the tuner's controllers), no output limits (the DAQ and the amplifier limit),
+    /// and, if given, the roll-off R(s) on e ahead of it.
     Pid {
         /// P [V/mm].
         kp: f64,
@@ -71,6 +109,9 @@ pub enum ControllerSpec {
         kd: f64,
         /// Derivative filter coefficient N [rad/s].
         filter_n_rad_s: f64,
+        /// The low-pass roll-off on the error, if any (absent: the paper's PID).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rolloff: Option<RolloffSpec>,
     },
     /// u = −g·ω_c·s/(s + ω_c)·y.
     VelocityFeedback {
@@ -112,23 +153,34 @@ impl ControllerSpec {
         c
     }
 
-    /// The controller at `sample_time_s` \[s\] (`None` for no control).
-    pub fn build(&self, sample_time_s: f64) -> Result<Option<Box<dyn Controller>>, RigError> {
-        let t = sample_time_s;
-        Ok(match *self {
-            Self::None => None,
+    /// The PID configuration of a `Pid` spec with its roll-off at `sample_time_s` \[s\] (`None`
+    /// for the other kinds).
+    pub fn pid(&self, sample_time_s: f64) -> Option<PidConfig> {
+        match *self {
             Self::Pid {
                 kp,
                 ki,
                 kd,
                 filter_n_rad_s,
-            } => Some(Box::new(Pid::new(&Self::pid_config(
-                kp,
-                ki,
-                kd,
-                filter_n_rad_s,
-                t,
-            ))?)),
+                rolloff,
+            } => {
+                let mut c = Self::pid_config(kp, ki, kd, filter_n_rad_s, sample_time_s);
+                c.rolloff = rolloff.map(|r| r.law());
+                Some(c)
+            }
+            _ => None,
+        }
+    }
+
+    /// The controller at `sample_time_s` \[s\] (`None` for no control).
+    pub fn build(&self, sample_time_s: f64) -> Result<Option<Box<dyn Controller>>, RigError> {
+        let t = sample_time_s;
+        Ok(match *self {
+            Self::None => None,
+            Self::Pid { .. } => match self.pid(t) {
+                Some(c) => Some(Box::new(Pid::new(&c)?)),
+                None => None,
+            },
             Self::VelocityFeedback { gain, cutoff_rad_s } => {
                 Some(Box::new(VelocityFeedback::new(&VelocityFeedbackConfig {
                     gain,

@@ -164,12 +164,10 @@ impl ControllerSpec {
         };
         Ok(match *self {
             Self::None => None,
-            Self::Pid {
-                kp,
-                ki,
-                kd,
-                filter_n_rad_s,
-            } => Some(Self::pid_config(kp, ki, kd, filter_n_rad_s, t).discrete_tf()?),
+            Self::Pid { .. } => match self.pid(t) {
+                Some(c) => Some(c.discrete_tf()?),
+                None => None,
+            },
             Self::VelocityFeedback { gain, cutoff_rad_s } => {
                 let law = quell_control::controller::VelocityFeedback::new(&VelocityFeedbackConfig {
                     gain,

@@ -31,7 +31,7 @@ mod mfc;
 
 pub use amplifier::AmplifierConfig;
 pub use calibration::{Calibration, CalibrationConfig, calibrate_sensor};
-pub use controller_spec::{ControllerKind, ControllerSpec};
+pub use controller_spec::{ControllerKind, ControllerSpec, RolloffSpec};
 pub use daq::{DaqConfig, quantize};
 pub use error::RigError;
 pub use exciter::ExciterConfig;

@@ -4,12 +4,13 @@
 //! take damping from any mode (spillover), or leave less than the configured gain and phase
 //! margins. The violation is
 //!
-//!   v = [unstable]·(1 + 100·(ρ − 1)) + Σᵢ max(0, (ζᵢ,open − ζᵢ,closed)/ζᵢ,open − tol)
-//!       + max(0, (GM_min − GM)/GM_min) + max(0, (PM_min − PM)/PM_min),
+//!   v = [unstable]·(1 + 100·(ρ − 1)) + Σᵢ step((ζᵢ,open − ζᵢ,closed)/ζᵢ,open − tol)
+//!       + step((GM_min − GM)/GM_min) + step((PM_min − PM)/PM_min),   step(x) = [x > 0]·(1 + x),
 //!
 //! with ρ the closed loop's spectral radius, tol the relative damping loss allowed, GM in dB
 //! and PM in degrees (no phase crossover: infinite GM; no gain crossover: no PM shortfall);
-//! the objective adds `penalty`·v.
+//! the objective adds `penalty`·v. The unit step makes each limit a hard constraint for the
+//! GA: without it the best candidate sits on a limit and misses it by round-off.
 
 use quell_control::analysis::{SampledPlant, analyze_loop};
 use quell_control::controller::PidConfig;
@@ -27,11 +28,15 @@ pub struct LoopLimits {
     /// Smallest phase margin \[deg\] (default 30).
     pub min_phase_margin_deg: f64,
     /// Largest loss of any mode's damping ratio relative to its open-loop value, in [0, 1]
-    /// (0: no mode may lose damping; default 1: spillover is not penalised, only reported,
-    /// while stability and the margins are held: with 0 no PID on the embedded boards' laser
-    /// loops reaches the study's settling target, because a mode of the opposite modal sign
-    /// near the first (single board 14.6 Hz, double board 2.83 Hz) loses damping in proportion
-    /// to what the first gains).
+    /// (0: no mode may lose any damping; 1: spillover is not penalised, only reported).
+    /// Default 0.05: a mode may lose at most 5 % of its open-loop ratio. Not 0, because a
+    /// non-collocated loop with finite bandwidth always moves some higher mode a little: with
+    /// the roll-off ([`crate::rig::RolloffSpec`]) the embedded boards' opposite-sign modes
+    /// (single board 14.6 Hz, double board 2.83 Hz) gain damping, while same-sign modes above
+    /// the corner (single board 31 and 41 Hz) lose 1–2 % of theirs, which no design on one
+    /// laser loop removes. Without a roll-off the opposite-sign mode loses damping in
+    /// proportion to what the first mode gains, so a plain PID meets this limit only with a
+    /// weak derivative gain.
     pub damping_loss_tolerance: f64,
     /// Objective units added per unit of violation (default 1000; 0 switches the guard off).
     pub penalty: f64,
@@ -42,7 +47,7 @@ impl Default for LoopLimits {
         Self {
             min_gain_margin_db: 6.0,
             min_phase_margin_deg: 30.0,
-            damping_loss_tolerance: 1.0,
+            damping_loss_tolerance: 0.05,
             penalty: 1000.0,
         }
     }
@@ -74,21 +79,26 @@ impl LoopLimits {
         for m in &s.modes {
             if m.open_damping_ratio > 0.0 {
                 let loss = (m.open_damping_ratio - m.closed_damping_ratio) / m.open_damping_ratio;
-                v += (loss - self.damping_loss_tolerance).max(0.0);
+                v += step(loss - self.damping_loss_tolerance);
             }
         }
         if let Some(gm) = s.gain_margin_db
             && self.min_gain_margin_db > 0.0
         {
-            v += ((self.min_gain_margin_db - gm) / self.min_gain_margin_db).max(0.0);
+            v += step((self.min_gain_margin_db - gm) / self.min_gain_margin_db);
         }
         if let Some(pm) = s.phase_margin_deg
             && self.min_phase_margin_deg > 0.0
         {
-            v += ((self.min_phase_margin_deg - pm) / self.min_phase_margin_deg).max(0.0);
+            v += step((self.min_phase_margin_deg - pm) / self.min_phase_margin_deg);
         }
         v
     }
+}
+
+/// [x > 0]·(1 + x): a limit missed by x (relative) costs at least one unit of violation.
+fn step(x: f64) -> f64 {
+    if x > 0.0 { 1.0 + x } else { 0.0 }
 }
 
 /// The rig's linear loop path with the limits the tuner holds a candidate to.
@@ -129,12 +139,12 @@ impl LoopGuard {
         )?))
     }
 
-    /// The loop as the penalty needs it: with every mode followed if a damping loss below 1
-    /// is penalised, else only its poles and margins (a mode losing all its damping is an
-    /// unstable loop, which the poles show).
+    /// The loop as the penalty needs it, with the margins on the sampled plant's cached grid:
+    /// with every mode followed if a damping loss below 1 is penalised, else only its poles
+    /// and margins (a mode losing all its damping is an unstable loop, which the poles show).
     fn penalised_summary(&self, config: &PidConfig) -> Result<LoopSummary, RigError> {
         if self.limits.damping_loss_tolerance < 1.0 {
-            return self.summary(config);
+            return Ok(LoopSummary::of(&self.sampled.analyze(&config.discrete_tf()?)?));
         }
         let (poles, margins) = self.sampled.poles_and_margins(&config.discrete_tf()?)?;
         let spectral_radius = poles.iter().map(|p| p.norm()).fold(0.0, f64::max);

@@ -5,11 +5,15 @@
 //! designed on H(s) by quell-control's tuner for a 60° phase margin at the highest feasible
 //! crossover below a cap.
 //!
-//! The signal. Eq. 67 has unit static gain in the signal the paper's Simulink model reads:
-//! the laser's output volts (0–10 V over 250 mm). The rig's controllers read millimetres, so
-//! the design plant is H(s) divided by the laser's sensitivity (0.04 V/mm): gains per mm are
-//! the paper's gains per volt times 0.04 (the paper's tuned K_d = 0.512 V·s/V is 0.020 V·s/mm;
-//! the GA here finds 0.018 on the single board).
+//! The units. The paper's Simulink loop works in millimetres: the set point is r = 125 mm
+//! (Eq. 80, half the laser's 250 mm range), the §3.2 decay figure's ordinate is mm, and
+//! Eq. 67's unit static gain is that of the loop's signal, mm of displacement per unit of
+//! controller output. The rig's controllers read the laser displacement in mm and write the
+//! DAQ command in V, so the design plant is H(s) as identified, with unit static gain in mm
+//! per DAQ volt, and the gains come out as K_p [V/mm], K_i [V/(mm·s)], K_d [V·s/mm] at the
+//! DAQ; each DAQ volt reaches the patches as the amplifier's gain in V (the study's report
+//! states the mapping and the rig model's actual static gain). The identification sees only
+//! the shape of the decay, not the actuator path's gain, exactly as the paper's design.
 //!
 //! The cap. On a lightly damped H(s) the phase-margin design is feasible up to any
 //! crossover, with gains growing like (ω_c/ωₙ)², so the cap sets the gains. The study's
@@ -90,7 +94,8 @@ pub struct IdentifiedMode {
     pub frequency_hz: f64,
     /// ωₙ [rad/s].
     pub natural_frequency_rad_s: f64,
-    /// H(s) numerator, highest power first.
+    /// H(s) numerator, highest power first (the design plant: mm of laser displacement per DAQ
+    /// volt, unit static gain).
     pub transfer_num: Vec<f64>,
     /// H(s) denominator.
     pub transfer_den: Vec<f64>,
@@ -132,13 +137,9 @@ pub fn initial_pid<P: Plant + Clone>(
     let decay = identify_free_decay(&record.measurement_mm[release..], fs, &FreeDecayConfig::default())?;
     let second_order = decay.second_order();
     let (transfer_num, transfer_den) = (second_order.numerator(), second_order.denominator());
-    // Eq. 67 has unit static gain in the signal the paper's Simulink model reads, the laser's
-    // output volts; the rig's controllers read millimetres, so the design plant is H(s) in
-    // mm per command volt: the numerator over the laser's sensitivity [V/mm].
-    let laser = &rig.config().laser;
-    let volts_per_mm = (laser.output_high_v - laser.output_low_v) / (1e3 * laser.range_m);
-    let num: Vec<f64> = transfer_num.iter().map(|c| c / volts_per_mm).collect();
-    let h = TransferFunction::continuous(num, transfer_den.clone())?;
+    // Eq. 67 in the paper's Simulink units (see the module documentation): unit static gain in
+    // mm of laser displacement per DAQ volt.
+    let h = TransferFunction::continuous(transfer_num.clone(), transfer_den.clone())?;
     let wn = decay.natural_frequency_rad_s;
     let (tuning, cap) = design(&h, wn, config)?;
     Ok(InitialPid {

@@ -5,7 +5,7 @@
 //! (first frequency, patch capacitances, settling-time estimate) are `None` here and resolved
 //! by the study job from the built model, as documented on each field.
 
-use quell_rig::rig::{AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig};
+use quell_rig::rig::{AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, RolloffSpec};
 use quell_rig::tuning::{GaConfig, LoopLimits};
 
 /// All study settings (every table optional).
@@ -251,6 +251,9 @@ pub struct TuningSettings {
     pub ga: GaConfig,
     /// The closed-loop limits the GA holds its candidates to (`[tuning.loop]`).
     pub loop_limits: LoopLimits,
+    /// The low-pass roll-off in series with the tuned PID (`[tuning.rolloff]`: `frequency_hz`,
+    /// `damping_ratio` default 1/√2); `None` (no table): the paper's PID.
+    pub rolloff: Option<RolloffSpec>,
     /// Initial-PID phase margin \[deg\] (default 60).
     pub phase_margin_deg: f64,
     /// Initial-PID derivative filter N = ratio·ω_c (default 10).
@@ -276,6 +279,7 @@ impl Default for TuningSettings {
         Self {
             ga: GaConfig::default(),
             loop_limits: LoopLimits::default(),
+            rolloff: None,
             phase_margin_deg: 60.0,
             filter_ratio: 10.0,
             integral_ratio: 10.0,

@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 pub(super) use dynamics::{RawDamping, RawJoint, RawSimulation, RawTime};
 pub(super) use patch::RawPatch;
 pub(super) use study::{
-    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawTest,
-    RawTuning,
+    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
+    RawTest, RawTuning,
 };
 
 use crate::model::{Elasticity, LoadKind, Scenario, TimeFunction, VoltageLoad};

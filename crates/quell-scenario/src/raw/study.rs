@@ -198,6 +198,18 @@ pub(crate) struct RawTuning {
     pub bounds: Option<RawBounds>,
     #[serde(rename = "loop", skip_serializing_if = "Option::is_none")]
     pub loop_limits: Option<RawLoopLimits>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolloff: Option<RawRolloff>,
+}
+
+/// `[tuning.rolloff]`: the low-pass roll-off in series with the tuned PID.
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRolloff {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_hz: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
 }
 
 /// `[tuning.loop]`: the closed-loop limits of the GA's candidates.
@@ -398,6 +410,10 @@ impl From<&TuningSettings> for RawTuning {
                 min_phase_margin_deg: Some(t.loop_limits.min_phase_margin_deg),
                 damping_loss_tolerance: Some(t.loop_limits.damping_loss_tolerance),
                 penalty: Some(t.loop_limits.penalty),
+            }),
+            rolloff: t.rolloff.map(|r| RawRolloff {
+                frequency_hz: Some(r.frequency_hz),
+                damping_ratio: Some(r.damping_ratio),
             }),
         }
     }

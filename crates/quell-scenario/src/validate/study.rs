@@ -14,11 +14,11 @@ use crate::model::{
     TestSetting, TuningSettings,
 };
 use crate::raw::{
-    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawTest,
-    RawTuning,
+    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
+    RawTest, RawTuning,
 };
 use quell_rig::plant::ConfigError;
-use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig};
+use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, RolloffSpec};
 use quell_rig::tuning::{GaConfig, GainBounds, LoopLimits, Objective, SearchScale};
 
 /// Capacitance standing in for a patch's own while the amplifier rules are checked [F].
@@ -355,6 +355,7 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
     Ok(TuningSettings {
         ga,
         loop_limits: loop_limits(c, r.loop_limits.unwrap_or_default())?,
+        rolloff: r.rolloff.map(|raw| rolloff(c, raw)).transpose()?,
         phase_margin_deg,
         filter_ratio: c.positive("tuning.filter_ratio", r.filter_ratio.unwrap_or(d.filter_ratio))?,
         integral_ratio: c.positive(
@@ -369,6 +370,21 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
             .map(|n| c.count("tuning.confirm_excite_cycles", n))
             .transpose()?,
         confirm_decay_s: c.positive_opt("tuning.confirm_decay_s", r.confirm_decay_s)?,
+    })
+}
+
+/// `[tuning.rolloff]`: a positive corner (required; the DAQ's Nyquist limit is checked with the
+/// rig) and a positive damping ratio (default 1/√2, Butterworth).
+fn rolloff(c: &Checker<'_>, r: RawRolloff) -> Result<RolloffSpec, ScenarioError> {
+    let Some(frequency_hz) = r.frequency_hz else {
+        return Err(c.missing("tuning.rolloff", "frequency_hz", None));
+    };
+    Ok(RolloffSpec {
+        frequency_hz: c.positive("tuning.rolloff.frequency_hz", frequency_hz)?,
+        damping_ratio: c.positive(
+            "tuning.rolloff.damping_ratio",
+            r.damping_ratio.unwrap_or(std::f64::consts::FRAC_1_SQRT_2),
+        )?,
     })
 }
 

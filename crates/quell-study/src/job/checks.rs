@@ -1,7 +1,9 @@
 //! The study's targets, checked on its own numbers: the tuned PID's free-vibration settling at
 //! most 40 % of the uncontrolled one, the sine residual reduced by at least 60 %, the noise
 //! residual no larger than without control, the tuned PID's sampled loop stable with the
-//! configured gain and phase margins (`tuning.loop`), no driven sample outside its patch's
+//! configured gain and phase margins (`tuning.loop`), no closed-loop mode of the tuned PID
+//! less damped than open loop beyond the stated relative tolerance
+//! (`tuning.loop.damping_loss_tolerance`), no driven sample outside its patch's
 //! rated window, and the reduced and full models agreeing on the tuned settling time within
 //! 10 %. The GA's tuned-versus-initial objective is a note (elitism guarantees it). A missed
 //! target gets a note with the numbers that explain it (control authority, window).
@@ -75,6 +77,7 @@ pub(crate) fn checks(
     });
     if let Some(l) = loops.iter().find(|l| l.controller == "tuned_pid") {
         checks.push(loop_check(l, limits));
+        checks.push(damping_check(l, limits));
     }
     notes.push(format!(
         "GA objective (information, not a check: the GA keeps its best individual, so it cannot \
@@ -178,6 +181,46 @@ fn loop_check(l: &ControllerLoop, limits: &LoopLimits) -> Check {
             s.spectral_radius,
             show(s.gain_margin_db, "dB", "infinite"),
             show(s.phase_margin_deg, "°", "no gain crossover"),
+            if lost.is_empty() {
+                "none".to_owned()
+            } else {
+                lost.join(", ")
+            }
+        ),
+    }
+}
+
+/// Every retained mode of the tuned PID's loop at least (1 − tolerance) × as damped as open
+/// loop.
+fn damping_check(l: &ControllerLoop, limits: &LoopLimits) -> Check {
+    let tol = limits.damping_loss_tolerance;
+    let modes = &l.summary.modes;
+    let relative = |m: &quell_rig::rig::ModeDamping| m.damping_change() / m.open_damping_ratio;
+    let worst = modes
+        .iter()
+        .filter(|m| m.open_damping_ratio > 0.0)
+        .map(relative)
+        .fold(f64::INFINITY, f64::min);
+    let lost = l.summary.damping_losses();
+    Check {
+        name: "tuned PID modal damping".into(),
+        target: format!(
+            "no closed-loop mode less damped than open loop by more than {:.0} % of its open-loop \
+             damping ratio",
+            100.0 * tol
+        ),
+        value: worst.is_finite().then_some(worst),
+        passed: modes
+            .iter()
+            .all(|m| m.closed_damping_ratio >= (1.0 - tol) * m.open_damping_ratio),
+        detail: format!(
+            "{} modes; worst relative change {}; modes that lose damping: {}",
+            modes.len(),
+            if worst.is_finite() {
+                format!("{:+.2} %", 100.0 * worst)
+            } else {
+                "none".to_owned()
+            },
             if lost.is_empty() {
                 "none".to_owned()
             } else {

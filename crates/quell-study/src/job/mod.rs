@@ -47,7 +47,9 @@ use crate::placement::density_map;
 use plants::RigModel;
 use quell_rig::plant::Plant;
 use quell_rig::protocol::SETTLING_DEFINITION;
-use quell_rig::rig::{ControllerSpec, Feedback, Rig, analyze_controller, calibrate_sensor, loop_plant};
+use quell_rig::rig::{
+    ControllerSpec, Feedback, Rig, RolloffSpec, analyze_controller, calibrate_sensor, loop_plant,
+};
 use quell_rig::tuning::{InitialPid, LoopGuard, initial_pid, tune_pid_ga};
 use quell_scenario::{PatchRole, Scenario};
 use settings::Settings;
@@ -102,26 +104,32 @@ pub fn run_study(
     let generations = settings.ga.generations as u64;
     let on_generation = |done: usize, _: usize, _: f64| step(Stage::Tuning, done as u64, generations);
     let (plant_model, _) = model.reduced.plant_model(&study.rig.laser_probe)?;
+    let path = loop_plant(rig.config(), &plant_model)?;
+    let loop_static_gain_mm_per_v = path.dc_gain().map_or(f64::NAN, |g| g[(0, 0)]);
     let guard = LoopGuard::new(
-        loop_plant(rig.config(), &plant_model)?,
+        path,
         rig.sample_time_s(),
         rig.config().daq.delay_samples,
         settings.loop_limits,
     )?;
+    let template = PidConfig {
+        rolloff: settings.rolloff.map(|r| r.law()),
+        ..initial.config
+    };
     let ga = tune_pid_ga(
         &rig,
         &settings.tuning_test,
-        &initial.config,
+        &template,
         initial.gains,
         &settings.ga,
         Some(guard),
         &on_generation,
     )?;
-    let tuned = ga.pid_config(&initial.config);
+    let tuned = ga.pid_config(&template);
     timing.tuning_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let controllers = controller_list(&settings, &initial, &tuned);
+    let controllers = controller_list(&settings, &initial, &ga.gains);
     let closed_loop = closed_loops(&model, rig.config(), &study.rig.laser_probe, &controllers)?;
     let ratings = patch_ratings(scenario);
     let (tests, runs) = runs::run_matrix(&rig, &settings.tests, &controllers, &ratings, progress)?;
@@ -171,10 +179,11 @@ pub fn run_study(
         identified: initial.identified.clone(),
         calibration,
         controllers: Controllers {
-            initial_pid: gains(&initial.config),
+            initial_pid: gains(&initial.config, None),
             initial_crossover_rad_s: initial.crossover_rad_s,
             initial_phase_margin_deg: initial.phase_margin_deg,
-            tuned_pid: gains(&tuned),
+            loop_static_gain_mm_per_v,
+            tuned_pid: gains(&tuned, settings.rolloff),
             extra: controllers[3..]
                 .iter()
                 .map(|(name, spec)| NamedController {
@@ -219,23 +228,25 @@ fn calibrate(
     Ok(Some(calibration))
 }
 
-/// No control, the initial PID, the tuned PID, then the scenario's laws.
+/// No control, the initial PID, the tuned PID (with the scenario's roll-off, if any), then the
+/// scenario's laws.
 fn controller_list(
     settings: &Settings,
     initial: &InitialPid,
-    tuned: &PidConfig,
+    tuned: &[f64; 3],
 ) -> Vec<(String, ControllerSpec)> {
     let n = initial.filter_n_rad_s;
-    let pid = |c: &PidConfig| ControllerSpec::Pid {
-        kp: c.kp,
-        ki: c.ki,
-        kd: c.kd,
+    let pid = |[kp, ki, kd]: [f64; 3], rolloff| ControllerSpec::Pid {
+        kp,
+        ki,
+        kd,
         filter_n_rad_s: n,
+        rolloff,
     };
     let mut list = vec![
         ("none".to_owned(), ControllerSpec::None),
-        ("initial_pid".to_owned(), pid(&initial.config)),
-        ("tuned_pid".to_owned(), pid(tuned)),
+        ("initial_pid".to_owned(), pid(initial.gains, None)),
+        ("tuned_pid".to_owned(), pid(*tuned, settings.rolloff)),
     ];
     list.extend(settings.extra.iter().map(|(name, law)| {
         (
@@ -284,7 +295,7 @@ fn closed_loops(
     Ok(loops)
 }
 
-fn gains(c: &PidConfig) -> Gains {
+fn gains(c: &PidConfig, rolloff: Option<RolloffSpec>) -> Gains {
     let filter_n_rad_s = match c.derivative {
         quell_control::controller::Derivative::Filtered { n_rad_s, .. } => n_rad_s,
         _ => f64::INFINITY,
@@ -294,6 +305,7 @@ fn gains(c: &PidConfig) -> Gains {
         ki: c.ki,
         kd: c.kd,
         filter_n_rad_s,
+        rolloff,
     }
 }
 

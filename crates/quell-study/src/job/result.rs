@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::placement::PanelDensity;
 use quell_rig::protocol::{Comparison, Spectra, TestKind, TestMetrics, TestRecord};
-use quell_rig::rig::{Calibration, ControllerSpec, LoopSummary, RigConfig};
+use quell_rig::rig::{Calibration, ControllerSpec, LoopSummary, RigConfig, RolloffSpec};
 use quell_rig::tuning::{GaResult, IdentifiedMode};
 
 /// Everything the study found.
@@ -101,6 +101,9 @@ pub struct Gains {
     pub kd: f64,
     /// Derivative filter N [rad/s].
     pub filter_n_rad_s: f64,
+    /// The low-pass roll-off on the error ahead of the PID (absent: the paper's PID).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolloff: Option<RolloffSpec>,
 }
 
 /// The controllers of the study.
@@ -112,6 +115,9 @@ pub struct Controllers {
     pub initial_crossover_rad_s: f64,
     /// Its phase margin on H(s) \[deg\].
     pub initial_phase_margin_deg: Option<f64>,
+    /// The rig model's static gain from the DAQ command to the feedback signal [mm/V] (the
+    /// initial design assumes 1, the unit static gain of the paper's H(s) in mm).
+    pub loop_static_gain_mm_per_v: f64,
     /// From the GA.
     pub tuned_pid: Gains,
     /// Extra laws of the scenario.

@@ -15,6 +15,7 @@ use quell_rig::plant::ConfigError;
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::{
     AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig,
+    RolloffSpec,
 };
 use quell_rig::tuning::{CrossoverCap, GaConfig, InitialPidConfig, LoopLimits};
 use quell_scenario::{ControlLaw, FeedbackSetting, Scenario, TestSetting};
@@ -58,6 +59,8 @@ pub(crate) struct Settings {
     pub ga: GaConfig,
     /// The closed-loop limits the GA holds its candidates to.
     pub loop_limits: LoopLimits,
+    /// The roll-off in series with the tuned PID (`[tuning.rolloff]`), if any.
+    pub rolloff: Option<RolloffSpec>,
     /// The initial-PID design.
     pub initial: InitialPidConfig,
     /// Confirmation: (excitation cycles, decay [s] if fixed); `None`: no confirmation.
@@ -188,6 +191,9 @@ pub(crate) fn resolve(
     };
     ga.validate()?;
     tuning.loop_limits.validate()?;
+    if let Some(r) = &tuning.rolloff {
+        r.validate("tuning.rolloff", rig.daq.sample_time_s())?;
+    }
     let confirm = config.confirm.unwrap_or(tuning.confirm).then(|| {
         (
             config
@@ -214,6 +220,7 @@ pub(crate) fn resolve(
         },
         ga,
         loop_limits: tuning.loop_limits,
+        rolloff: tuning.rolloff,
         confirm,
         extra: study
             .controllers
@@ -288,6 +295,7 @@ pub(crate) fn extra_spec(law: &ControlLaw, f1: f64, filter_n_rad_s: f64) -> Cont
             ki,
             kd,
             filter_n_rad_s: n.unwrap_or(filter_n_rad_s),
+            rolloff: None,
         },
         ControlLaw::VelocityFeedback { gain, cutoff_rad_s } => ControllerSpec::VelocityFeedback {
             gain,

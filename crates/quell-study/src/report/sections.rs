@@ -5,7 +5,7 @@
 
 use crate::job::StudyResult;
 use quell_report::{FigureRef, Report, Section};
-use quell_rig::rig::ControllerSpec;
+use quell_rig::rig::{ControllerSpec, RolloffSpec};
 
 use super::names::Labels;
 use super::{Fig, Meta, tables};
@@ -137,6 +137,14 @@ fn identification(r: &StudyResult) -> Section {
     }
 }
 
+/// The roll-off in words.
+pub(super) fn rolloff_text(r: &RolloffSpec) -> String {
+    format!(
+        "after a low-pass roll-off ω_r²/(s² + 2ζ_r·ω_r·s + ω_r²) on the error, f_r = {:.4} Hz, ζ_r = {:.4}",
+        r.frequency_hz, r.damping_ratio
+    )
+}
+
 fn spec_text(spec: &ControllerSpec) -> String {
     match *spec {
         ControllerSpec::None => "no control".to_owned(),
@@ -145,8 +153,15 @@ fn spec_text(spec: &ControllerSpec) -> String {
             ki,
             kd,
             filter_n_rad_s,
+            rolloff,
         } => {
-            format!("PID Kp = {kp} V/mm, Ki = {ki} V/(mm·s), Kd = {kd} V·s/mm, N = {filter_n_rad_s:.4} rad/s")
+            let pid = format!(
+                "PID Kp = {kp} V/mm, Ki = {ki} V/(mm·s), Kd = {kd} V·s/mm, N = {filter_n_rad_s:.4} rad/s"
+            );
+            match rolloff {
+                Some(r) => format!("{pid}, {}", rolloff_text(&r)),
+                None => pid,
+            }
         }
         ControllerSpec::VelocityFeedback { gain, cutoff_rad_s } => {
             format!(
@@ -173,6 +188,17 @@ fn controllers(r: &StudyResult, figs: &Figures<'_>) -> Section {
         c.initial_crossover_rad_s,
         super::time_figures::describe(&r.tuning.test, r.rig.exciter.frequency_hz)
     )];
+    let gain = r.rig.amplifier.gain_v_per_v;
+    paragraphs.push(format!(
+        "Units. The PID reads the laser displacement error in mm and writes the DAQ command in V: Kp in V/mm, Ki in V/(mm·s), Kd in V·s/mm. Each DAQ volt reaches every actuator patch as {gain} V (the amplifier's gain, with the actuator's polarity), so at the patches Kp is {gain}·Kp V per mm. The initial design takes H(s) with unit static gain in mm per DAQ volt, the paper's Simulink units (mm, set point r = 125 mm in Eq. 80); the rig model's static gain from the DAQ command to the feedback signal is {:.4} mm/V.",
+        c.loop_static_gain_mm_per_v
+    ));
+    if let Some(rolloff) = &c.tuned_pid.rolloff {
+        paragraphs.push(format!(
+            "The tuned controller is the PID {} (tuning.rolloff): the GA tunes Kp, Ki, Kd with the filter in the loop. The initial PID has no roll-off.",
+            rolloff_text(rolloff)
+        ));
+    }
     paragraphs.extend(
         c.extra
             .iter()

@@ -48,6 +48,13 @@ fn gain_row(name: &str, g: &Gains) -> Vec<Cell> {
         } else {
             Cell::text("none")
         },
+        match &g.rolloff {
+            Some(r) => Cell::text(format!(
+                "low-pass f_r = {:.4} Hz, ζ_r = {:.4}",
+                r.frequency_hz, r.damping_ratio
+            )),
+            None => Cell::text("none (the paper's PID)"),
+        },
     ]
 }
 
@@ -56,7 +63,14 @@ pub fn gains(r: &StudyResult) -> Table {
     let c = &r.controllers;
     Table::new(
         "PID gains (on the laser displacement in mm, output at the DAQ in V)",
-        cols(&["Controller", "Kp", "Ki", "Kd", "Derivative filter N"]),
+        cols(&[
+            "Controller",
+            "Kp",
+            "Ki",
+            "Kd",
+            "Derivative filter N",
+            "Roll-off on the error",
+        ]),
     )
     .with_row(gain_row("initial PID (from H(s))", &c.initial_pid))
     .with_row(gain_row("tuned PID (GA)", &c.tuned_pid))

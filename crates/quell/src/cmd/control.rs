@@ -199,11 +199,19 @@ pub(crate) fn spec_from_summary(path: &PathBuf, law: &str) -> Result<ControllerS
             g[k].as_f64()
                 .ok_or_else(|| bad(&format!("controllers.{key}.{k} is missing or not a number")))
         };
+        let rolloff = match &g["rolloff"] {
+            Value::Null => None,
+            r => Some(
+                serde_json::from_value(r.clone())
+                    .map_err(|e| bad(&format!("controllers.{key}.rolloff: {e}")))?,
+            ),
+        };
         Ok(ControllerSpec::Pid {
             kp: get("kp")?,
             ki: get("ki")?,
             kd: get("kd")?,
             filter_n_rad_s: get("filter_n_rad_s")?,
+            rolloff,
         })
     };
     match law {

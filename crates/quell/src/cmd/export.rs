@@ -103,6 +103,7 @@ fn run_controller(args: ControllerArgs) -> Outcome {
         ki,
         kd,
         filter_n_rad_s,
+        rolloff,
     } = spec
     else {
         return Err(Failure::input(anyhow!(
@@ -110,6 +111,13 @@ fn run_controller(args: ControllerArgs) -> Outcome {
             args.law
         )));
     };
+    if rolloff.is_some() {
+        return Err(Failure::input(anyhow!(
+            "--law {}: the PID has a low-pass roll-off (controllers.*.rolloff), which the C and \
+             FMU export does not generate; exporting the PID without it would change the law",
+            args.law
+        )));
+    }
     let fs = match args.sample_rate {
         Some(fs) => fs,
         None => summary_sample_rate(&args.file)?,
