@@ -50,6 +50,7 @@ fn mfc_path_has_the_divider_high_pass_and_the_calibration() {
             sensor: 0,
             calibration: Calibration {
                 mm_per_v: 3.0,
+                measured_mm_per_v: 3.0,
                 phase_deg: 0.0,
                 frequency_hz: F_HZ,
             },

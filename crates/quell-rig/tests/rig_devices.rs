@@ -6,10 +6,11 @@ mod common;
 use std::f64::consts::PI;
 
 use quell_control::controller::{OutputLimits, VelocityFeedback, VelocityFeedbackConfig};
-use quell_rig::plant::{Plant, PlantChannels, PlantError, StateSpacePlant};
+use quell_rig::plant::{ModeSpec, Plant, PlantChannels, PlantError, StateSpacePlant};
 use quell_rig::protocol::{TestKind, run_test};
 use quell_rig::rig::{
-    CalibrationConfig, DaqConfig, LaserConfig, MfcSensorConfig, Rig, RigConfig, calibrate_sensor, quantize,
+    CalibrationConfig, DaqConfig, LaserConfig, MfcSensorConfig, ModalCoupling, Rig, RigConfig,
+    calibrate_sensor, quantize,
 };
 
 const T: f64 = 1e-3;
@@ -49,6 +50,14 @@ impl Plant for SineSource {
 /// sensor 200 V/m.
 fn one_mode_rig(noise_rms_m: f64) -> Rig<StateSpacePlant> {
     common::modal_rig(vec![common::board_mode()], noise_rms_m)
+}
+
+fn one_mode_rig_with_sensor_gain(sensor_gain_v: f64) -> Rig<StateSpacePlant> {
+    let mode = ModeSpec {
+        sensor_gain_v: vec![sensor_gain_v],
+        ..common::board_mode()
+    };
+    common::modal_rig(vec![mode], 0.0)
 }
 
 /// Least-squares phasor (re, im) of x ≈ a + Re{X e^{jωt}} (reference implementation).
@@ -216,18 +225,86 @@ fn the_amplifier_power_stays_within_its_limit() {
 #[test]
 fn the_sensor_calibration_gives_laser_millimetres_per_volt() {
     // Laser 1 m per unit q, sensor 200 V per unit q, chain ½jωτ/(1 + jωτ) at f₁ = 2.36 Hz:
-    // mm/V = 1000/(200·|G|), lead ∠G = 90° − atan(ωτ); within 1e-3 relative and 0.02° (chain discretisation
-    // 0.007°, remaining start-up transient < 0.005°).
+    // mm/V = 1000/(200·|G|), lead ∠G = 90° − atan(ωτ). The model's scale is that formula (to
+    // round-off); the sine test's measured ratio must meet it within 1e-3 relative and the lead
+    // within 0.02° (chain discretisation 0.007°, remaining start-up transient < 0.005°).
     let mut rig = one_mode_rig(0.0);
-    let cal = calibrate_sensor(&mut rig, 0, &CalibrationConfig::default()).unwrap();
+    let coupling = ModalCoupling {
+        sensor_v_per_m: 200.0,
+    };
+    let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
     let (g, lead) = MfcSensorConfig::default().response(2.36);
     let expected = 1000.0 / (200.0 * g);
     eprintln!(
-        "calibration: {} mm/V (closed form {expected}), lead {}° ({}°)",
+        "calibration: {} mm/V, measured {} (closed form {expected}), lead {}° ({}°)",
         cal.mm_per_v,
+        cal.measured_mm_per_v,
+        lead.to_degrees(),
         cal.phase_deg,
-        lead.to_degrees()
     );
-    assert!((cal.mm_per_v / expected - 1.0).abs() < 1e-3);
+    assert!((cal.mm_per_v / expected - 1.0).abs() < 1e-12);
+    assert!((cal.measured_mm_per_v / expected - 1.0).abs() < 1e-3);
     assert!((cal.phase_deg - lead.to_degrees()).abs() < 0.02);
+}
+
+#[test]
+fn a_sensor_that_reads_inverted_gets_a_negative_scale_whatever_its_phase() {
+    // The same mode read by a sensor on the far face (−200 V per unit q): the scale is the
+    // negative of the one above, measured and modelled alike, and the chain's lead is the
+    // inverted signal's (lead − 180°), so a sign from cos(lead) would say the same as above
+    // only by accident of the lead's quadrant.
+    let mut rig = one_mode_rig_with_sensor_gain(-200.0);
+    let coupling = ModalCoupling {
+        sensor_v_per_m: -200.0,
+    };
+    let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
+    let (g, lead) = MfcSensorConfig::default().response(2.36);
+    let expected = -1000.0 / (200.0 * g);
+    assert!((cal.mm_per_v / expected - 1.0).abs() < 1e-12);
+    assert!((cal.measured_mm_per_v / expected - 1.0).abs() < 1e-3);
+    assert!((cal.phase_deg - (lead.to_degrees() - 180.0)).abs() < 0.02);
+}
+
+#[test]
+fn a_sensor_the_model_says_cannot_see_the_mode_is_refused() {
+    let mut rig = one_mode_rig(0.0);
+    let coupling = ModalCoupling { sensor_v_per_m: 0.0 };
+    let err = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("sensor 1 does not see the calibration mode"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sensor_samples_beyond_the_daq_input_range_are_clipped_and_counted() {
+    // A sine at f₁ on a sensor 1000× as sensitive as the board's (≈ 4 mm at the laser, 0.8 V
+    // open circuit, 0.055 V through the chain for the board's) drives the divider output past
+    // the converter's span [−10 V, 10 V − q]. Every clipped sample reads at an end code, and
+    // an end-code sample that was not clipped can only be one quantised into the end code on
+    // the way to or from the rail (at most one on each side of each run at the rail). The count
+    // reaches the test's metrics. With the board's own sensor nothing is counted.
+    let sine = TestKind::Sine {
+        duration_s: 20.0,
+        drive_v: 1.0,
+        frequency_hz: 2.36,
+    };
+    let q = 20.0 / 65536.0;
+    let at_end_code = |v: &f64| *v <= -10.0 || *v >= 10.0 - q;
+    let mut loud = one_mode_rig_with_sensor_gain(200.0 * 1000.0);
+    let record = run_test(&mut loud, &sine, None).unwrap();
+    let ends: Vec<bool> = record.sensor_v[0].iter().map(at_end_code).collect();
+    let at_rail = ends.iter().filter(|&&e| e).count() as u64;
+    let runs = ends.windows(2).filter(|w| w[1] && !w[0]).count() as u64 + u64::from(ends[0]);
+    let clipped = loud.sensor_clipped_samples();
+    eprintln!("{at_rail} samples at an end code in {runs} runs; {clipped} clipped");
+    assert!(clipped > 100, "the loud sensor clips in {clipped} samples");
+    assert!(clipped <= at_rail && at_rail - clipped <= 2 * runs);
+    assert_eq!(record.sensor_clipped_samples, clipped);
+
+    let mut quiet = one_mode_rig(0.0);
+    let record = run_test(&mut quiet, &sine, None).unwrap();
+    assert!(!record.sensor_v[0].iter().any(at_end_code));
+    assert_eq!(record.sensor_clipped_samples, 0);
 }

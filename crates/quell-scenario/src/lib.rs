@@ -231,7 +231,7 @@
 //! | `population` | integer | 24 | ≥ 2 |
 //! | `generations` | integer | 30 | ≥ 1 (including the initial one) |
 //! | `seed` | integer | 1 | the GA's random streams |
-//! | `objective` | string | `itae` | `itae` (∫ t·\|y\| dt of the feedback over the decay) or `settling-time` |
+//! | `objective` | string | `itae` | `itae` (∫ t·\|y\| dt of the laser displacement over the decay, whatever the feedback) or `settling-time` (of the laser displacement) |
 //! | `saturation_penalty` | float, objective units per clamped sample | 0.01 | ≥ 0 |
 //! | `scale` | string | `log` | gene encoding: `log` (needs min > 0) or `linear` |
 //! | `elite` | integer | 2 | < `population` |

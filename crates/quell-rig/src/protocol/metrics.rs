@@ -138,6 +138,8 @@ pub struct TestMetrics {
     pub clamped_samples: u64,
     /// Samples with the exciter command clamped.
     pub exciter_clamped_samples: u64,
+    /// Samples in which an MFC sensor input clipped at the DAQ's ±range.
+    pub sensor_clipped_samples: u64,
     /// First-mode spectral peak.
     pub first_mode: FirstModePeak,
 }
@@ -232,6 +234,7 @@ pub fn evaluate(record: &TestRecord, config: &MetricsConfig) -> Result<TestMetri
         peak_power_w: max_abs(&record.power_w),
         clamped_samples: record.clamped_samples,
         exciter_clamped_samples: record.exciter_clamped_samples,
+        sensor_clipped_samples: record.sensor_clipped_samples,
         first_mode: FirstModePeak {
             frequency_hz,
             amplitude_mm,

@@ -38,6 +38,8 @@ pub struct TestRecord {
     pub clamped_samples: u64,
     /// Samples with the exciter command clamped.
     pub exciter_clamped_samples: u64,
+    /// Samples in which an MFC sensor input clipped at the DAQ range.
+    pub sensor_clipped_samples: u64,
 }
 
 impl TestRecord {
@@ -59,6 +61,7 @@ impl TestRecord {
             power_w: Vec::new(),
             clamped_samples: 0,
             exciter_clamped_samples: 0,
+            sensor_clipped_samples: 0,
         }
     }
 
@@ -87,5 +90,6 @@ impl TestRecord {
         self.power_w.push(s.power_w);
         self.clamped_samples += u64::from(s.clamped);
         self.exciter_clamped_samples += u64::from(s.exciter_clamped);
+        self.sensor_clipped_samples += u64::from(s.sensor_clipped);
     }
 }

@@ -257,9 +257,11 @@ impl<P: Plant + Clone> Released<P> {
         Ok(record)
     }
 
-    /// Only the feedback signal \[mm\] over the decay with `controller` (reset first), and the
-    /// number of samples clamped by the actuator window: what a tuning objective needs.
-    pub fn decay_measurement(&self, controller: &mut dyn Controller) -> Result<(Vec<f64>, u64), RigError> {
+    /// Only the laser displacement as measured \[mm\] over the decay with `controller` (reset
+    /// first), and the number of samples clamped by the actuator window: what a tuning
+    /// objective needs. The laser is the structure's motion whatever the controller feeds back
+    /// (with MFC feedback the controller sees the sensor, the score the tip).
+    pub fn decay_laser_mm(&self, controller: &mut dyn Controller) -> Result<(Vec<f64>, u64), RigError> {
         let mut rig = self.rig.clone();
         rig.check_controller(controller)?;
         controller.reset();
@@ -267,7 +269,7 @@ impl<P: Plant + Clone> Released<P> {
         let before = rig.clamped_samples();
         let mut x = Vec::with_capacity(self.decay_samples);
         for _ in 0..self.decay_samples {
-            x.push(rig.step(Some(&mut *controller), 0.0)?.measurement_mm);
+            x.push(rig.step(Some(&mut *controller), 0.0)?.laser_mm);
         }
         Ok((x, rig.clamped_samples() - before))
     }

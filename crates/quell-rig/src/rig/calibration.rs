@@ -1,11 +1,20 @@
-//! Calibration of an MFC sensor against the laser, as in the paper: the exciter drives the
-//! structure at the first frequency f₁ (no control); over the last whole cycles of the record
+//! Calibration of an MFC sensor to laser millimetres. The sign and the scale come from the
+//! model: in the mode the calibration excites (the first), the sensor's open-circuit voltage
+//! per laser metre s/c ([`ModalCoupling`], the reduced model's output rows of that mode) times
+//! the divider chain's closed-form gain |H(jω₁)| at f₁ (see [`super::MfcSensorConfig`]) gives
+//! the DAQ volts per laser millimetre, so mm/V = 10³·c/(s·|H(jω₁)|) with the sign of s/c. A
+//! sensor on the far face reads inverted and gets a negative scale; two boards whose sensors
+//! sit alike get the same sign.
+//!
+//! The paper's sine test is run beside it as the measurement that checks the model: the
+//! exciter drives the structure at f₁ (no control); over the last whole cycles of the record
 //! both the laser displacement [mm] and the sensor's DAQ voltage [V] are fitted by least
-//! squares with a + b·cos(ωt) + c·sin(ωt), and the sensor's scale is the amplitude ratio
-//! mm/V. Its sign is that of the in-phase part of the ratio of the two phasors (a sensor on the
-//! far face reads inverted). The phase lead of the sensor chain (82° at 2.36 Hz for an
-//! M-5628-P1, see [`super::MfcSensorConfig`]) is reported but not compensated: a calibrated
-//! sensor used for feedback gives millimetres at f₁ with that lead, as on the real rig.
+//! squares with a + b·cos(ωt) + c·sin(ωt), giving the measured amplitude ratio and the chain's
+//! phase lead. The sign is not read from that phase: the high-pass (corner ≈ 17 Hz for an
+//! M-5628-P1) leads by 80–90° at f₁, and other modes' quasi-static share shifts the phase by a
+//! few degrees more, so cos(lead) is near zero and its sign is arbitrary (it flipped between
+//! the two embedded boards). The lead is reported but not compensated: a calibrated sensor
+//! used for feedback gives millimetres at f₁ with that lead, as on the real rig.
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -16,12 +25,24 @@ use crate::plant::{ConfigError, Plant};
 /// A sensor's scale to laser millimetres at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Calibration {
-    /// Laser millimetres per sensor volt (as read by the DAQ).
+    /// Laser millimetres per sensor volt (as read by the DAQ), from the model: sign and scale
+    /// of the calibration mode's coupling (see the module documentation).
     pub mm_per_v: f64,
+    /// The sine test's amplitude ratio laser mm / sensor V, with the model's sign: the
+    /// measurement that checks `mm_per_v`.
+    pub measured_mm_per_v: f64,
     /// Phase of the sensor signal relative to the displacement \[deg\] (positive: leads).
     pub phase_deg: f64,
     /// Calibration frequency \[Hz\].
     pub frequency_hz: f64,
+}
+
+/// How the model couples a sensor to the laser in the calibration mode.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ModalCoupling {
+    /// Open-circuit sensor voltage per metre of laser displacement in that mode, s/c \[V/m\]
+    /// (the ratio of the mode's sensor and laser output gains).
+    pub sensor_v_per_m: f64,
 }
 
 /// Calibration run settings.
@@ -43,11 +64,14 @@ impl Default for CalibrationConfig {
     }
 }
 
-/// Calibrates sensor `sensor` (0-based) of the rig's plant by a sine excitation at the exciter
-/// frequency with the exciter's drive. The rig is reset before and after.
+/// Calibrates sensor `sensor` (0-based) of the rig's plant: the scale and sign from the model's
+/// `coupling` at the exciter frequency, checked by a sine excitation at that frequency with the
+/// exciter's drive. The rig is reset before and after. A coupling that is zero or not finite
+/// (a sensor on a nodal line of the mode) is an error.
 pub fn calibrate_sensor<P: Plant>(
     rig: &mut Rig<P>,
     sensor: usize,
+    coupling: ModalCoupling,
     config: &CalibrationConfig,
 ) -> Result<Calibration, RigError> {
     let n_sensors = rig.plant().channels().sensors.len();
@@ -61,6 +85,15 @@ pub fn calibrate_sensor<P: Plant>(
     }
     if config.measure_cycles == 0 {
         return Err(ConfigError::new("rig.calibration.measure_cycles", 0, "must be at least 1").into());
+    }
+    let s_per_c = coupling.sensor_v_per_m;
+    if !(s_per_c.is_finite() && s_per_c != 0.0) {
+        return Err(RigError::Calibration {
+            reason: format!(
+                "sensor {} does not see the calibration mode (model coupling {s_per_c} V/m)",
+                sensor + 1
+            ),
+        });
     }
     let exciter = rig.config().exciter;
     let fs = rig.sample_rate_hz();
@@ -94,9 +127,10 @@ pub fn calibrate_sensor<P: Plant>(
     // Ratio X_v/X_mm = |·|e^{jφ}: φ the sensor's lead.
     let lead = x_v.1.atan2(x_v.0) - x_mm.1.atan2(x_mm.0);
     let lead = (lead + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-    let sign = if lead.cos() >= 0.0 { 1.0 } else { -1.0 };
+    let (chain_gain, _) = rig.config().mfc_sensor.response(exciter.frequency_hz);
     Ok(Calibration {
-        mm_per_v: sign * mag_mm / mag_v,
+        mm_per_v: 1e3 / (s_per_c * chain_gain),
+        measured_mm_per_v: s_per_c.signum() * mag_mm / mag_v,
         phase_deg: lead.to_degrees(),
         frequency_hz: exciter.frequency_hz,
     })

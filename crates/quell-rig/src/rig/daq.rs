@@ -59,6 +59,12 @@ impl DaqConfig {
         quantize(volts, self.input_range_v, self.resolution_bits)
     }
 
+    /// Whether an analog input `volts` \[V\] lies outside the converter's span
+    /// [−range, range − step] and is therefore clipped by [`read`](Self::read).
+    pub fn input_clips(&self, volts: f64) -> bool {
+        volts < -self.input_range_v || volts > self.input_range_v - self.input_step_v()
+    }
+
     /// An analog output sample \[V\]: clipped to the range and quantised.
     pub fn write(&self, volts: f64) -> f64 {
         quantize(volts, self.output_range_v, self.resolution_bits)

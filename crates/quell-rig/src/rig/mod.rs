@@ -7,7 +7,7 @@
 //! One sample at t_k = k·T:
 //! 1. sensors read the plant's outputs at t_k: laser → volts (+ noise, clipped 0–10 V); each
 //!    MFC open-circuit voltage → high-pass and divider;
-//! 2. DAQ inputs quantise them (±10 V, 16 bit);
+//! 2. DAQ inputs quantise them (±10 V, 16 bit; a sensor outside the range is clipped and counted);
 //! 3. the feedback signal in millimetres: the laser volts mapped back to displacement, or a
 //!    calibrated sensor's volts × mm/V;
 //! 4. the controller (any [`Controller`]) gets setpoint 0 and that measurement, so a PID acts
@@ -30,7 +30,7 @@ mod loop_analysis;
 mod mfc;
 
 pub use amplifier::AmplifierConfig;
-pub use calibration::{Calibration, CalibrationConfig, calibrate_sensor};
+pub use calibration::{Calibration, CalibrationConfig, ModalCoupling, calibrate_sensor};
 pub use controller_spec::{ControllerKind, ControllerSpec};
 pub use daq::{DaqConfig, quantize};
 pub use error::RigError;
@@ -121,6 +121,8 @@ pub struct RigSample {
     pub clamped: bool,
     /// Whether the exciter command was clamped.
     pub exciter_clamped: bool,
+    /// Whether any MFC sensor's divider output lay outside the DAQ input's span (clipped).
+    pub sensor_clipped: bool,
 }
 
 /// A plant on the rig, with the state of every device.
@@ -141,6 +143,7 @@ pub struct Rig<P> {
     samples: u64,
     clamped_samples: u64,
     exciter_clamped_samples: u64,
+    sensor_clipped_samples: u64,
 }
 
 impl<P: Plant> Rig<P> {
@@ -169,6 +172,7 @@ impl<P: Plant> Rig<P> {
             samples: 0,
             clamped_samples: 0,
             exciter_clamped_samples: 0,
+            sensor_clipped_samples: 0,
             polarity,
             plant,
             config,
@@ -236,6 +240,11 @@ impl<P: Plant> Rig<P> {
         self.exciter_clamped_samples
     }
 
+    /// Samples in which some MFC sensor's input clipped at the DAQ's ±range since the reset.
+    pub fn sensor_clipped_samples(&self) -> u64 {
+        self.sensor_clipped_samples
+    }
+
     /// Everything back to rest at the biased equilibrium, time 0; the laser noise restarts.
     pub fn reset(&mut self) {
         self.plant.reset();
@@ -251,6 +260,7 @@ impl<P: Plant> Rig<P> {
         self.samples = 0;
         self.clamped_samples = 0;
         self.exciter_clamped_samples = 0;
+        self.sensor_clipped_samples = 0;
     }
 
     /// Error unless the controller runs at the DAQ's sample time (key `controller.sample_time_s`).
@@ -305,8 +315,11 @@ impl<P: Plant> Rig<P> {
         let displacement_m = self.outputs[0];
         let laser_v = daq.read(self.laser.measure(displacement_m));
         let laser_mm = 1e3 * self.config.laser.to_displacement_m(laser_v);
+        let mut sensor_clipped = false;
         for (i, chain) in self.chains.iter_mut().enumerate() {
-            self.sensor_v[i] = daq.read(chain.filter(self.outputs[1 + i]));
+            let analog_v = chain.filter(self.outputs[1 + i]);
+            sensor_clipped |= daq.input_clips(analog_v);
+            self.sensor_v[i] = daq.read(analog_v);
         }
         let measurement_mm = match self.config.feedback {
             Feedback::Laser => laser_mm,
@@ -339,6 +352,7 @@ impl<P: Plant> Rig<P> {
         self.samples += 1;
         self.clamped_samples += u64::from(clamped);
         self.exciter_clamped_samples += u64::from(excitation.clamped);
+        self.sensor_clipped_samples += u64::from(sensor_clipped);
         Ok(RigSample {
             time_s,
             displacement_m,
@@ -351,6 +365,7 @@ impl<P: Plant> Rig<P> {
             power_w,
             clamped,
             exciter_clamped: excitation.clamped,
+            sensor_clipped,
         })
     }
 

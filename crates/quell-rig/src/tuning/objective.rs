@@ -1,9 +1,10 @@
 //! The tuning objective: a PID with given gains (on a fixed template: filter, discretisation,
 //! limits) runs the free-vibration test on the rig from the common release state; the score is
 //!
-//! - [`Objective::Itae`] (default): ITAE = ∫₀^{T_d} t·|y(t)| dt [mm·s²] of the feedback
-//!   signal y over the decay, t from the release (trapezoidal rule on the samples), or
-//! - [`Objective::SettlingTime`]: the settling time of the feedback signal after the release
+//! - [`Objective::Itae`] (default): ITAE = ∫₀^{T_d} t·|y(t)| dt [mm·s²] of the laser
+//!   displacement y over the decay (the structure's motion, also with MFC feedback), t from
+//!   the release (trapezoidal rule on the samples), or
+//! - [`Objective::SettlingTime`]: the settling time of the laser displacement after the release
 //!   [s] ([`crate::protocol::SETTLING_DEFINITION`], 3 %); a run that does not settle scores
 //!   (record after release) + (final envelope / threshold), above every settled run and still
 //!   ranking by how far from settled it ended,
@@ -25,7 +26,7 @@ use crate::rig::{Rig, RigError};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Objective {
-    /// ITAE of the feedback signal over the decay [mm·s²].
+    /// ITAE of the laser displacement over the decay [mm·s²].
     #[default]
     Itae,
     /// Settling time after the release \[s\].
@@ -104,14 +105,14 @@ impl<P: Plant + Clone> PidObjective<P> {
     /// Scores the gains.
     pub fn evaluate(&self, gains: &[f64; 3]) -> Result<ObjectiveValue, RigError> {
         let mut pid = Pid::new(&self.pid_config(gains))?;
-        let (y, clamped) = self.released.decay_measurement(&mut pid)?;
+        let (y, clamped) = self.released.decay_laser_mm(&mut pid)?;
         let record = &self.released.record;
         let fs = record.sample_rate_hz;
         let base = match self.objective {
             Objective::Itae => itae(&y, 1.0 / fs),
             Objective::SettlingTime => {
-                let release = record.measurement_mm.len();
-                let mut x = record.measurement_mm.clone();
+                let release = record.laser_mm.len();
+                let mut x = record.laser_mm.clone();
                 x.extend_from_slice(&y);
                 let s = settling_at_release(&x, release, fs, record.first_frequency_hz, SETTLING_FRACTION)?;
                 match s.time_s {

@@ -44,10 +44,13 @@ use crate::analysis::{ModeSummary, solve_modes};
 use crate::build::build_model;
 use crate::fe_plant::ReducedFePlant;
 use crate::placement::density_map;
+use crate::reduced::ReducedModel;
 use plants::RigModel;
 use quell_rig::plant::Plant;
 use quell_rig::protocol::SETTLING_DEFINITION;
-use quell_rig::rig::{ControllerSpec, Feedback, Rig, analyze_controller, calibrate_sensor, loop_plant};
+use quell_rig::rig::{
+    ControllerSpec, Feedback, ModalCoupling, Rig, analyze_controller, calibrate_sensor, loop_plant,
+};
 use quell_rig::tuning::{InitialPid, LoopGuard, initial_pid, tune_pid_ga};
 use quell_scenario::{PatchRole, Scenario};
 use settings::Settings;
@@ -92,7 +95,7 @@ pub fn run_study(
     timing.model_s = started.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let calibration = calibrate(&mut rig, &settings)?;
+    let calibration = calibrate(&mut rig, &model.reduced, &study.rig.laser_probe, &settings)?;
     step(Stage::Identification, 1, 3);
     let initial = initial_pid(&rig, &settings.identification, &settings.initial)?;
     step(Stage::Identification, 3, 3);
@@ -202,21 +205,46 @@ pub fn run_study(
     })
 }
 
-/// Calibrates the first (or the feedback) sensor against the laser and switches the rig to
-/// MFC feedback if configured.
+/// Calibrates the first (or the feedback) sensor against the laser, with the sign and scale of
+/// the reduced model's coupling in the calibration mode, and switches the rig to MFC feedback
+/// if configured.
 fn calibrate(
     rig: &mut Rig<ReducedFePlant>,
+    reduced: &ReducedModel,
+    laser_probe: &str,
     settings: &Settings,
 ) -> Result<Option<quell_rig::rig::Calibration>, JobError> {
     if rig.plant().channels().sensors.is_empty() {
         return Ok(None);
     }
     let sensor = settings.mfc_feedback.unwrap_or(0);
-    let calibration = calibrate_sensor(rig, sensor, &Default::default())?;
+    let (plant_model, _) = reduced.plant_model(laser_probe)?;
+    let frequency_hz = rig.config().exciter.frequency_hz;
+    let coupling = modal_coupling(&plant_model, &reduced.frequencies_hz, sensor, frequency_hz);
+    let calibration = calibrate_sensor(rig, sensor, coupling, &Default::default())?;
     if settings.mfc_feedback.is_some() {
         rig.set_feedback(Feedback::Mfc { sensor, calibration })?;
     }
     Ok(Some(calibration))
+}
+
+/// Sensor `sensor`'s open-circuit volts per laser metre in the kept mode nearest
+/// `frequency_hz` \[Hz\]: the ratio of that mode's columns in the plant's output rows (states
+/// [η; η̇], outputs [laser, sensors…], see [`ReducedModel`]).
+fn modal_coupling(
+    plant_model: &quell_control::lti::StateSpace,
+    frequencies_hz: &[f64],
+    sensor: usize,
+    frequency_hz: f64,
+) -> ModalCoupling {
+    let distance = |f: f64| (f - frequency_hz).abs();
+    let mode = (0..frequencies_hz.len())
+        .min_by(|&a, &b| distance(frequencies_hz[a]).total_cmp(&distance(frequencies_hz[b])))
+        .unwrap_or(0);
+    let c = plant_model.c();
+    ModalCoupling {
+        sensor_v_per_m: c[(1 + sensor, mode)] / c[(0, mode)],
+    }
 }
 
 /// No control, the initial PID, the tuned PID, then the scenario's laws.

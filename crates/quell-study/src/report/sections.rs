@@ -125,8 +125,15 @@ fn identification(r: &StudyResult) -> Section {
     ];
     if let Some(c) = &r.calibration {
         paragraphs.push(format!(
-            "MFC sensor calibration against the laser at {:.4} Hz: {:.5} mm/V, phase {:+.2}° relative to the displacement.",
-            c.frequency_hz, c.mm_per_v, c.phase_deg
+            "MFC sensor calibration at {:.4} Hz: {:.5} mm/V from the model (sign and scale of the \
+             mode's sensor-to-laser coupling through the divider chain); the sine test against the \
+             laser measured {:.5} mm/V ({:+.2} % from the model), phase {:+.2}° relative to the \
+             displacement.",
+            c.frequency_hz,
+            c.mm_per_v,
+            c.measured_mm_per_v,
+            100.0 * (c.measured_mm_per_v / c.mm_per_v - 1.0),
+            c.phase_deg
         ));
     }
     paragraphs.extend(m.warnings.iter().map(|w| format!("Identification warning: {w}")));

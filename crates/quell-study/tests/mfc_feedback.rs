@@ -1,0 +1,55 @@
+//! MFC-sensor feedback on both embedded boards (issue #13, "MFC calibration sign"): the sensor's
+//! calibration to laser millimetres takes its sign from the model's coupling in the first mode,
+//! so the two boards, whose sensors sit alike (at the clamped root, on the same face as the
+//! laser reads), get the same sign; and the study's PID on the calibrated sensor damps both
+//! boards' free decay at the laser to at most 50 % of the uncontrolled settling time (the
+//! issue's threshold, written here as a literal). The full-model confirmation is left out.
+
+use quell_scenario::{Scenario, embedded};
+use quell_study::job::{JobConfig, StudyResult, run_study};
+
+fn mfc_study(name: &str) -> StudyResult {
+    let board = Scenario::from_toml_str(embedded::get(name).unwrap(), name).unwrap();
+    let mfc = board
+        .with_values(&[("rig.feedback".into(), "mfc".into())], "mfc feedback")
+        .unwrap();
+    let config = JobConfig {
+        confirm: Some(false),
+        ..JobConfig::default()
+    };
+    run_study(&mfc, &config, &|_| {}).expect("the study runs")
+}
+
+fn free_settling_s(r: &StudyResult, controller: &str) -> f64 {
+    r.tests
+        .iter()
+        .find(|s| s.test == "free" && s.controller == controller)
+        .and_then(|s| s.settling_time_s)
+        .unwrap_or_else(|| panic!("the {controller} free decay settles"))
+}
+
+#[test]
+fn mfc_feedback_has_one_calibration_sign_and_damps_both_boards() {
+    let mut signs = Vec::new();
+    for name in ["single-board", "double-board"] {
+        let r = mfc_study(name);
+        let cal = r.calibration.expect("a calibrated sensor");
+        let ratio = free_settling_s(&r, "tuned_pid") / free_settling_s(&r, "none");
+        eprintln!(
+            "{name}: {:.5} mm/V from the model, {:.5} measured, sensor volts lead the laser by {:.1}°; \
+             tuned settling {:.1} % of uncontrolled",
+            cal.mm_per_v,
+            cal.measured_mm_per_v,
+            cal.phase_deg,
+            100.0 * ratio
+        );
+        assert!(cal.mm_per_v.is_finite() && cal.mm_per_v != 0.0);
+        assert!(
+            ratio <= 0.5,
+            "{name}: tuned settling {:.1} % of uncontrolled",
+            100.0 * ratio
+        );
+        signs.push(cal.mm_per_v.signum());
+    }
+    assert_eq!(signs[0], signs[1], "the two boards' sensors sit alike");
+}
