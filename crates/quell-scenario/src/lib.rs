@@ -185,6 +185,7 @@
 //! | `laser_probe` | string | `tip` | a probe's name (checked by the study) |
 //! | `feedback` | string | `laser` | `laser` (the laser displacement in mm) or `mfc` (a calibrated MFC sensor) |
 //! | `feedback_sensor` | string | the first sensor patch | `feedback = "mfc"` only; a sensor patch's name (checked by the study; MFC feedback needs a sensor patch) |
+//! | `gravity_m_s2` | [float; 3], m/s², global axes | none (no gravity on the rig) | finite; acts on every panel's mass in the rig's model: the biased equilibrium, the reduced model's linearisation and the full model (a hanging or horizontal test) |
 //! | `actuator_polarity` | array of ±1, one per actuator patch | model: the sign of each actuator's first-mode coupling to the laser | each 1 or −1; one per actuator patch (checked by the study) |
 //!
 //! `[rig.laser]` (ZLDS103-250): `range_start_m` (0.065), `range_m` (0.250, > 0), `standoff_m`

@@ -4,9 +4,11 @@
 //!   exactly by zero-order hold at the DAQ rate ([`StateSpacePlant`]). Linear and fast: the
 //!   identification, the GA and the test matrix run on it.
 //! - [`FullFePlant`]: the full nonlinear ANCF model stepped by generalized-α at the DAQ rate.
-//!   It starts at rest in the static equilibrium under the amplifier bias on every driven patch
-//!   (actuators and exciter), holds `Drive::extra_volts = bias + input` over each sample and
-//!   outputs the deviations from that equilibrium. Slow (one implicit step per sample): the
+//!   It starts at rest in the static equilibrium under the model's own (constant) loads — on
+//!   the rig, the amplifier bias on every driven patch as voltage loads and gravity if the rig
+//!   has it ([`crate::job`]'s rig model) — holds `Drive::extra_volts = input` (the deviations
+//!   from the bias) over each sample with those loads on, and outputs the deviations from that
+//!   equilibrium. Slow (one implicit step per sample): the
 //!   study uses it to confirm the tuned controller. Its damping is the model's own (Rayleigh
 //!   as Kelvin–Voigt strain-rate damping, hinge dampers) or, with
 //!   [`FullFePlant::with_modal_damping`], a classical modal damping force added to an
@@ -24,16 +26,16 @@
 //! Both follow the channel layout of [`quell_rig::plant`]: inputs `[actuator patches…, the one
 //! disturbance patch]` \[V\] in scenario order, outputs `[laser probe, sensor patches…]`. The
 //! laser reads the probe's displacement along its panel's reference normal \[m\]; a sensor its
-//! open-circuit voltage V = −Q/C_p \[V\] (`quell_fem::piezo::sensor_voltage`). The scenario's own
-//! loads (mechanical and voltage loads) are not part of either plant: the reduced model is
-//! linearised about the reference and only its patch-voltage inputs are used, the full model
-//! runs with `Drive::load_gain = 0`.
+//! open-circuit voltage V = −Q/C_p \[V\] (`quell_fem::piezo::sensor_voltage`). The model's loads
+//! set the operating point of both: the reduced model is linearised about their static
+//! equilibrium (or the reference) and only its patch-voltage inputs are used; the full model
+//! keeps them on (`Drive::load_gain = 1`), so they must be constant in time.
 
 use quell_dynamics::integrator::StepNewtonConfig;
 use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
     Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, LowRankDamping,
-    MatrixWeights, MechanicalSystem, SparseMatrix, StaticSystem, solve_static,
+    MatrixWeights, MechanicalSystem, SparseMatrix, solve_static,
 };
 use quell_fem::Model;
 use quell_fem::model::Drive;
@@ -129,12 +131,8 @@ pub struct FullPlantConfig {
     pub substep_s: Option<f64>,
     /// Spectral radius ρ∞ of generalized-α (default 0.9).
     pub rho_inf: f64,
-    /// Amplifier bias on every actuator patch \[V\] (default 500).
-    pub actuator_bias_v: f64,
-    /// Amplifier bias on the exciter patch \[V\] (default 500).
-    pub exciter_bias_v: f64,
-    /// Load steps of the static solve under the bias (default 2).
-    pub bias_load_steps: usize,
+    /// Load steps of the static solve under the model's loads (default 2).
+    pub load_steps: usize,
     /// Newton settings of each integration step (default: quell-dynamics' defaults).
     pub newton: StepNewtonConfig,
 }
@@ -146,9 +144,7 @@ impl Default for FullPlantConfig {
             sample_time_s: 1e-3,
             substep_s: None,
             rho_inf: 0.9,
-            actuator_bias_v: 500.0,
-            exciter_bias_v: 500.0,
-            bias_load_steps: 2,
+            load_steps: 2,
             newton: StepNewtonConfig::default(),
         }
     }
@@ -161,8 +157,7 @@ pub struct FullFePlant<'a> {
     sensors: Vec<&'a Patch>,
     /// Model channel of each plant input (actuators, then the exciter).
     input_channels: Vec<usize>,
-    /// Bias volts of every model channel [V].
-    bias_volts: Vec<f64>,
+    /// Extra volts of every model channel: the held inputs [V].
     volts: Vec<f64>,
     probe: usize,
     axis: [f64; 3],
@@ -179,7 +174,8 @@ pub struct FullFePlant<'a> {
 }
 
 impl<'a> FullFePlant<'a> {
-    /// The plant at rest in the biased equilibrium of `built`, with the model's own damping.
+    /// The plant at rest in the static equilibrium of `built` under its own loads, with the
+    /// model's own damping.
     pub fn new(built: &'a BuiltModel, config: &FullPlantConfig) -> Result<Self, FePlantError> {
         Self::build(built, None, config)
     }
@@ -226,18 +222,14 @@ impl<'a> FullFePlant<'a> {
             });
         };
         let sensors: Vec<&Patch> = with_role(Role::Sensor).collect();
-        let mut bias_volts = model.zero_volts();
-        for p in &actuators {
-            bias_volts[p.channel] = config.actuator_bias_v;
-        }
-        bias_volts[exciter.channel] = config.exciter_bias_v;
-        let q0 = biased_equilibrium(model, &bias_volts, config.bias_load_steps)?;
+        let q0 = solve_static(
+            model,
+            &model.reference_coordinates(),
+            &static_config(config.load_steps.max(1)),
+        )?
+        .q;
         let system = Damped {
-            drive: Drive {
-                model,
-                extra_volts: bias_volts.clone(),
-                load_gain: 0.0,
-            },
+            drive: Drive::new(model),
             damping: damping.as_ref(),
         };
         let equilibrium = DynamicState::consistent(&system, &q0, &vec![0.0; q0.len()], 0.0)?;
@@ -260,8 +252,7 @@ impl<'a> FullFePlant<'a> {
                 sensors: sensors.iter().map(|p| p.name.clone()).collect(),
             },
             sensors,
-            volts: bias_volts.clone(),
-            bias_volts,
+            volts: model.zero_volts(),
             probe,
             axis: model.mesh().panels[panel].normal(),
             damping,
@@ -289,56 +280,6 @@ impl<'a> FullFePlant<'a> {
         std::iter::once(laser)
             .chain(self.sensors.iter().map(|p| sensor_voltage(self.model, q, p)))
             .collect()
-    }
-}
-
-/// The static equilibrium with every channel at `volts` (reached in `load_steps` equal
-/// voltage steps) and the scenario's loads off.
-fn biased_equilibrium(model: &Model, volts: &[f64], load_steps: usize) -> Result<Vec<f64>, DynamicsError> {
-    let system = Biased { model, volts };
-    Ok(solve_static(
-        &system,
-        &model.reference_coordinates(),
-        &static_config(load_steps.max(1)),
-    )?
-    .q)
-}
-
-/// The model with the channel voltages `load_factor · volts` as its only load.
-struct Biased<'m> {
-    model: &'m Model,
-    volts: &'m [f64],
-}
-
-impl Biased<'_> {
-    fn scaled(&self, s: f64) -> Vec<f64> {
-        self.volts.iter().map(|v| s * v).collect()
-    }
-}
-
-impl Coordinates for Biased<'_> {
-    fn dof(&self) -> usize {
-        self.model.free_dof()
-    }
-    fn constraint_count(&self) -> usize {
-        self.model.constraint_count()
-    }
-    fn constraint_residual(&self, q: &[f64], out: &mut [f64]) {
-        self.model.constraint_residual(q, out)
-    }
-    fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
-        self.model.constraint_jacobian(q)
-    }
-}
-
-impl StaticSystem for Biased<'_> {
-    fn static_residual(&self, q: &[f64], load_factor: f64, out: &mut [f64]) {
-        self.model.internal_force_at(q, &self.scaled(load_factor), out);
-        self.model.add_hinge_forces(q, &[], out);
-    }
-    fn static_tangent(&self, q: &[f64], load_factor: f64) -> SparseMatrix {
-        self.model
-            .weighted_tangent_at(q, &self.scaled(load_factor), 0.0, MatrixWeights::STIFFNESS)
     }
 }
 
@@ -476,7 +417,7 @@ impl Plant for FullFePlant<'_> {
 
     fn reset(&mut self) {
         self.state = self.equilibrium.clone();
-        self.volts.copy_from_slice(&self.bias_volts);
+        self.volts.fill(0.0);
         self.steps = 0;
     }
 
@@ -488,13 +429,13 @@ impl Plant for FullFePlant<'_> {
         assert_eq!(inputs.len(), self.input_channels.len(), "plant inputs");
         assert_eq!(outputs.len(), self.channels.n_outputs(), "plant outputs");
         for (&c, &u) in self.input_channels.iter().zip(inputs) {
-            self.volts[c] = self.bias_volts[c] + u;
+            self.volts[c] = u;
         }
         let system = Damped {
             drive: Drive {
                 model: self.model,
                 extra_volts: self.volts.clone(),
-                load_gain: 0.0,
+                load_gain: 1.0,
             },
             damping: self.damping.as_ref(),
         };

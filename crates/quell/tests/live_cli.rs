@@ -248,7 +248,14 @@ fn ctrl_c_ramps_to_safe_and_exits_with_the_trip_code() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_secs(3));
+    // `quell control` creates its log after it installs the Ctrl-C handler: wait for the log
+    // (a loaded machine can take seconds to start the binary), then let the loop run a while.
+    let started = std::time::Instant::now();
+    while !log.exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(log.exists(), "quell control never created its log");
+    std::thread::sleep(std::time::Duration::from_secs(1));
     let signalled = Command::new("kill")
         .args(["-INT", &control.id().to_string()])
         .status()

@@ -109,6 +109,11 @@ pub struct RigSettings {
     /// is wired so that a positive command moves the laser point in its positive direction in
     /// the first mode (the sign of the actuator's first-mode coupling to the laser).
     pub actuator_polarity: Option<Vec<f64>>,
+    /// Acceleration of gravity on the rig, in the model's global axes \[m/s²\]; `None` (the
+    /// default): the rig's model has no gravity. Set, it acts on every panel's mass in the rig's
+    /// model: the biased equilibrium, the reduced model's linearisation and the full model
+    /// include it (a hanging test, with the panel's plane vertical, or a horizontal one).
+    pub gravity_m_s2: Option<[f64; 3]>,
     /// `[rig.laser]`.
     pub laser: LaserConfig,
     /// `[rig.mfc_sensor]`: divider resistors \[Ω\] (defaults 1e6, 1e6).
@@ -138,6 +143,7 @@ impl Default for RigSettings {
             laser_probe: Self::DEFAULT_LASER_PROBE.into(),
             feedback: FeedbackSetting::Laser,
             actuator_polarity: None,
+            gravity_m_s2: None,
             laser: LaserConfig::default(),
             mfc_series_resistance_ohm: mfc.series_resistance_ohm,
             mfc_measuring_resistance_ohm: mfc.measuring_resistance_ohm,

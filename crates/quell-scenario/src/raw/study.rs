@@ -24,6 +24,8 @@ pub(crate) struct RawRig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub actuator_polarity: Option<Vec<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub gravity_m_s2: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub laser: Option<RawLaser>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mfc_sensor: Option<RawMfcSensor>,
@@ -275,6 +277,7 @@ impl From<&RigSettings> for RawRig {
                 FeedbackSetting::Laser => None,
             },
             actuator_polarity: r.actuator_polarity.clone(),
+            gravity_m_s2: r.gravity_m_s2,
             laser: Some(RawLaser {
                 range_start_m: Some(range_start_m),
                 range_m: Some(range_m),

@@ -47,6 +47,10 @@ pub(super) fn rig(c: &Checker<'_>, raw: Option<RawRig>) -> Result<RigSettings, S
             },
         ));
     }
+    let gravity_m_s2 = r
+        .gravity_m_s2
+        .map(|g| c.finite_all("rig.gravity_m_s2", g))
+        .transpose()?;
     let laser = laser(r.laser.unwrap_or_default());
     laser.validate().map_err(|e| c.setting(e))?;
     let mfc = r.mfc_sensor.unwrap_or_default();
@@ -79,6 +83,7 @@ pub(super) fn rig(c: &Checker<'_>, raw: Option<RawRig>) -> Result<RigSettings, S
         laser_probe,
         feedback,
         actuator_polarity: r.actuator_polarity,
+        gravity_m_s2,
         laser,
         mfc_series_resistance_ohm: mfc_config.series_resistance_ohm,
         mfc_measuring_resistance_ohm: mfc_config.measuring_resistance_ohm,

@@ -117,8 +117,6 @@ pub(crate) fn full_plant<'a>(
         sample_time_s: rig.daq.sample_time_s(),
         substep_s: plant.substep_s,
         rho_inf: plant.rho_inf,
-        actuator_bias_v: rig.amplifier.bias_v,
-        exciter_bias_v: rig.exciter.amplifier.bias_v,
         newton: rig_newton(),
         ..FullPlantConfig::default()
     };

@@ -328,6 +328,7 @@ fn gains(c: &PidConfig) -> Gains {
 fn rig_model_summary(model: &RigModel, settings: &Settings, laser_probe: &str) -> RigModelSummary {
     RigModelSummary {
         linearization: model.linearization.clone(),
+        gravity_m_s2: model.gravity_m_s2,
         frequencies_hz: model.reduced.frequencies_hz.clone(),
         damping_ratios: model.reduced.damping_ratios.clone(),
         settling_estimate_s: settings.settling_estimate_s,

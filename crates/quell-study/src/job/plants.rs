@@ -1,6 +1,7 @@
-//! The rig's model of a scenario: the scenario's structure with its own loads removed and the
-//! amplifier bias on every driven patch as constant voltage loads, so that the reduced model
-//! is linearised about the same biased equilibrium the full model starts from. If that
+//! The rig's model of a scenario: the scenario's structure with its own loads removed, the
+//! amplifier bias on every driven patch as constant voltage loads and, if the rig has gravity
+//! (`[rig] gravity_m_s2`), a constant gravity load, so that the reduced model is linearised
+//! about the same equilibrium the full model starts from (the full plant keeps these loads on). If that
 //! linearisation fails (the static solve or the modal analysis at the biased state), the
 //! reduced model falls back to the reference configuration and says so.
 //!
@@ -32,7 +33,7 @@ use super::JobError;
 use crate::build::{BuiltModel, build_model};
 use crate::fe_plant::ModalDampingForce;
 use crate::reduced::{LinearizationPoint, ModalDamping, ReducedModel, ReducedModelConfig, reduced_model};
-use quell_scenario::{Damping, PatchRole, Scenario, TimeFunction, VoltageLoad};
+use quell_scenario::{Damping, Load, LoadKind, PatchRole, Scenario, TimeFunction, VoltageLoad};
 
 /// The model on the rig and its reduced form.
 #[derive(Debug, Clone)]
@@ -45,6 +46,8 @@ pub(crate) struct RigModel {
     pub reduced: ReducedModel,
     /// Where the reduced model is linearised.
     pub linearization: String,
+    /// The rig's gravity \[m/s²\], if any (one of `built`'s loads).
+    pub gravity_m_s2: Option<[f64; 3]>,
 }
 
 /// The bias voltage loads: `actuator_bias_v` on every actuator, `exciter_bias_v` on the
@@ -69,7 +72,17 @@ fn bias_loads(scenario: &Scenario, actuator_bias_v: f64, exciter_bias_v: f64) ->
         .collect()
 }
 
-/// The rig's model with the amplifier biases; notes on fallbacks. `step_s` is the full model's
+/// The rig's gravity (`[rig] gravity_m_s2`) as a constant load on every panel, if it has any.
+fn rig_gravity(scenario: &Scenario) -> Option<Load> {
+    let acceleration_m_s2 = scenario.study.rig.gravity_m_s2?;
+    Some(Load {
+        label: Some("rig gravity".to_owned()),
+        kind: LoadKind::Gravity { acceleration_m_s2 },
+        time: TimeFunction::Constant,
+    })
+}
+
+/// The rig's model with the amplifier biases (and the rig's gravity, if set); notes on fallbacks. `step_s` is the full model's
 /// integration step [s].
 pub(crate) fn rig_model(
     scenario: &Scenario,
@@ -84,9 +97,10 @@ pub(crate) fn rig_model(
     s.voltage_loads.clear();
     let damping = std::mem::take(&mut s.damping);
     s.voltage_loads = bias_loads(scenario, actuator_bias_v, exciter_bias_v);
+    s.loads.extend(rig_gravity(scenario));
     let built = build_model(&s)?;
     let mut notes = Vec::new();
-    let biased = !s.voltage_loads.is_empty();
+    let biased = !s.voltage_loads.is_empty() || !s.loads.is_empty();
     let about = LinearizationPoint::StaticEquilibrium {
         load_steps: scenario.analysis.load_steps,
     };
@@ -115,6 +129,7 @@ pub(crate) fn rig_model(
             damping,
             reduced,
             linearization,
+            gravity_m_s2: scenario.study.rig.gravity_m_s2,
         },
         notes,
     ))

@@ -74,6 +74,8 @@ pub struct ControllerLoop {
 pub struct RigModelSummary {
     /// Where the reduced model is linearised.
     pub linearization: String,
+    /// Gravity on the rig \[m/s²\], global axes (`None`: none).
+    pub gravity_m_s2: Option<[f64; 3]>,
     /// Natural frequencies of the reduced model \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// Its modal damping ratios.

@@ -67,6 +67,15 @@ fn model(r: &StudyResult, meta: &Meta, figs: &Figures<'_>) -> Section {
         rig.laser_probe,
         rig.settling_estimate_s
     ));
+    paragraphs.push(match rig.gravity_m_s2 {
+        None => "Gravity: not modelled on the rig (`[rig] gravity_m_s2` unset): no sag or \
+                 stiffening from the panels' weight."
+            .to_owned(),
+        Some([x, y, z]) => format!(
+            "Gravity: ({x}, {y}, {z}) m/s² in the model's axes on every panel's mass, in the \
+             rig's equilibrium, the reduced model's linearisation and the full model."
+        ),
+    });
     Section {
         heading: "Scenario and model".into(),
         paragraphs,
