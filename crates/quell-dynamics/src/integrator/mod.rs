@@ -186,6 +186,57 @@ impl<F: FnMut(&DynamicState, &StepReport) -> ControlFlow<()>> Observer for F {
 /// The generalized-α integrator: settings plus the cached factorization of the iteration
 /// matrix. Owns no system state; the same integrator can advance any [`DynamicState`] of a
 /// system with the same pattern (a changed pattern only costs a new symbolic analysis).
+///
+/// # Example
+/// A 1 kg mass on a spring of (2π)² N/m, released from 1 m: after 1000 steps of 1 ms (one
+/// period of the exact solution cos 2πt) it is back at 1 m. With ρ∞ = 1 the scheme keeps the
+/// amplitude; its relative period error (ωh)²/12 = 3.3e-6 leaves the phase 2π·3.3e-6 rad
+/// behind, so the position is off by 2e-10 m and the velocity is ω·2π·(ωh)²/12 = 1.3e-4 m/s.
+/// ```
+/// use quell_dynamics::sparse::from_triplets;
+/// use quell_dynamics::{
+///     Coordinates, DynamicState, GeneralizedAlpha, IntegratorConfig, MatrixWeights,
+///     MechanicalSystem, SparseMatrix,
+/// };
+///
+/// struct Oscillator {
+///     mass: SparseMatrix,
+///     stiffness_n_m: f64,
+/// }
+/// impl Coordinates for Oscillator {
+///     fn dof(&self) -> usize {
+///         1
+///     }
+/// }
+/// impl MechanicalSystem for Oscillator {
+///     fn mass_matrix(&self) -> &SparseMatrix {
+///         &self.mass
+///     }
+///     fn force_residual(&self, q: &[f64], _v: &[f64], _t: f64, out: &mut [f64]) {
+///         out[0] = self.stiffness_n_m * q[0];
+///     }
+///     fn iteration_matrix(&self, _q: &[f64], _v: &[f64], _t: f64, w: MatrixWeights) -> SparseMatrix {
+///         from_triplets(1, 1, &[(0, 0, w.stiffness * self.stiffness_n_m + w.mass)])
+///     }
+/// }
+///
+/// let k = (2.0 * std::f64::consts::PI).powi(2);
+/// let system = Oscillator { mass: from_triplets(1, 1, &[(0, 0, 1.0)]), stiffness_n_m: k };
+/// let mut integrator = GeneralizedAlpha::new(IntegratorConfig {
+///     rho_inf: 1.0,
+///     step_s: 1e-3,
+///     ..IntegratorConfig::default()
+/// })?;
+/// let mut state = DynamicState::consistent(&system, &[1.0], &[0.0], 0.0)?;
+/// for _ in 0..1000 {
+///     integrator.step(&system, &mut state)?;
+/// }
+/// assert!((state.q[0] - 1.0).abs() < 1e-6, "q(1 s) = {}", state.q[0]);
+/// let w = 2.0 * std::f64::consts::PI;
+/// let lag_rad = w * (w * 1e-3f64).powi(2) / 12.0;
+/// assert!((state.v[0] / (w * lag_rad) - 1.0).abs() < 0.05, "v(1 s) = {}", state.v[0]);
+/// # Ok::<(), quell_dynamics::DynamicsError>(())
+/// ```
 #[derive(Debug)]
 pub struct GeneralizedAlpha {
     config: IntegratorConfig,

@@ -100,6 +100,51 @@ pub struct Model {
 impl Model {
     /// Builds the model: meshes the panels, integrates overlays, applies supports, assembles the
     /// mass matrix and the load vectors.
+    ///
+    /// # Example
+    /// A steel strip 300 × 50 × 2 mm clamped at x = 0, four elements along it, with ν = 0 so
+    /// that it bends as an Euler–Bernoulli beam: its mass is ρLbh, and a 0.1 N tip force
+    /// deflects it by PL³/(3EI) (the cubic shape functions hold the exact cubic deflection; the
+    /// geometric nonlinearity at δ/L ≈ 4e-4 is below 1e-6).
+    /// ```
+    /// use quell_dynamics::{StaticConfig, solve_static};
+    /// use quell_fem::Model;
+    /// use quell_fem::laminate::{Elasticity, Material};
+    /// use quell_fem::spec::{Edge, LoadSpec, ModelSpec, PanelSpec, ProbeSpec, SupportKind, SupportSpec};
+    ///
+    /// let (e, rho, l, b, h) = (210e9, 7850.0, 0.3, 0.05, 0.002);
+    /// let spec = ModelSpec {
+    ///     materials: vec![Material {
+    ///         name: "steel".into(),
+    ///         elasticity: Elasticity::Isotropic { youngs_modulus_pa: e, poisson_ratio: 0.0 },
+    ///         density_kg_m3: rho,
+    ///     }],
+    ///     panels: vec![PanelSpec {
+    ///         name: "strip".into(),
+    ///         length_m: l,
+    ///         width_m: b,
+    ///         thickness_m: h,
+    ///         material: 0,
+    ///         elements: [4, 1],
+    ///         origin_m: [0.0; 3],
+    ///         x_axis: [1.0, 0.0, 0.0],
+    ///         y_axis: [0.0, 1.0, 0.0],
+    ///     }],
+    ///     supports: vec![SupportSpec { panel: 0, edge: Edge::XMin, kind: SupportKind::Clamped }],
+    ///     probes: vec![ProbeSpec { name: "tip".into(), panel: 0, at_m: [l, b / 2.0] }],
+    ///     loads: vec![LoadSpec::EdgeForce { panel: 0, edge: Edge::XMax, force_n: [0.0, 0.0, 0.1] }],
+    ///     ..Default::default()
+    /// };
+    /// let model = Model::build(&spec)?;
+    /// assert!((model.total_mass_kg() / (rho * l * b * h) - 1.0).abs() < 1e-12);
+    ///
+    /// let config = StaticConfig { load_steps: 1, ..Default::default() };
+    /// let statics = solve_static(&model, &model.reference_coordinates(), &config)?;
+    /// let tip = model.probe_displacement(&statics.q, 0)[2];
+    /// let beam = 0.1 * l.powi(3) / (3.0 * e * b * h.powi(3) / 12.0);
+    /// assert!((tip / beam - 1.0).abs() < 1e-4, "{tip} m vs {beam} m");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn build(spec: &ModelSpec) -> Result<Self, FemError> {
         let mesh = mesh::build(spec)?;
         let full_dof = mesh.node_count * NODE_DOF;
