@@ -18,7 +18,7 @@ pub mod system;
 pub use error::{DynamicsError, Result};
 pub use integrator::{DynamicState, GeneralizedAlpha, IntegratorConfig, StepReport};
 pub use modal::{ModalConfig, ModalResult, Mode, modal_analysis};
-pub use modal_damping::{ModalDamped, ModalRatios};
+pub use modal_damping::{ModalDamped, ModalDampingTerm, ModalRatios};
 pub use newton::{LineSearchConfig, LineSearchKind, NewtonConfig, NewtonProblem, NewtonReport, NewtonSolver};
 pub use rayleigh::{RayleighCoefficients, RayleighDamped};
 pub use reduce::{ReductionConfig, ReductionInput, StateSpaceModel, linearize, reduce};

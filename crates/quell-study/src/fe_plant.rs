@@ -12,7 +12,7 @@
 //!   study uses it to confirm the tuned controller. Its damping is the model's own (Rayleigh
 //!   as Kelvin–Voigt strain-rate damping, hinge dampers) or, with
 //!   [`FullFePlant::with_modal_damping`], a classical modal damping force added to an
-//!   undamped model ([`ModalDampingForce`]).
+//!   undamped model ([`ModalDampingTerm`], through `quell_dynamics::ModalDamped`).
 //!
 //! Why modal and not a constant Rayleigh matrix αM + βK: with absolute nodal coordinates a
 //! bending vibration moves the slope vectors in-plane at second order in the amplitude
@@ -32,10 +32,9 @@
 //! keeps them on (`Drive::load_gain = 1`), so they must be constant in time.
 
 use quell_dynamics::integrator::StepNewtonConfig;
-use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
-    Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, LowRankDamping,
-    MatrixWeights, MechanicalSystem, SparseMatrix, solve_static,
+    DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, ModalDamped, ModalDampingTerm,
+    solve_static,
 };
 use quell_fem::Model;
 use quell_fem::model::Drive;
@@ -162,7 +161,7 @@ pub struct FullFePlant<'a> {
     probe: usize,
     axis: [f64; 3],
     /// A modal damping force added to the model's forces, if any.
-    damping: Option<ModalDampingForce>,
+    damping: Option<ModalDampingTerm>,
     integrator: GeneralizedAlpha,
     equilibrium: DynamicState,
     state: DynamicState,
@@ -184,7 +183,7 @@ impl<'a> FullFePlant<'a> {
     /// `built`, which should then carry no Rayleigh damping itself.
     pub fn with_modal_damping(
         built: &'a BuiltModel,
-        damping: ModalDampingForce,
+        damping: ModalDampingTerm,
         config: &FullPlantConfig,
     ) -> Result<Self, FePlantError> {
         assert_eq!(damping.dof(), built.model.free_dof(), "damping vectors' length");
@@ -193,7 +192,7 @@ impl<'a> FullFePlant<'a> {
 
     fn build(
         built: &'a BuiltModel,
-        damping: Option<ModalDampingForce>,
+        damping: Option<ModalDampingTerm>,
         config: &FullPlantConfig,
     ) -> Result<Self, FePlantError> {
         let model = &built.model;
@@ -228,11 +227,12 @@ impl<'a> FullFePlant<'a> {
             &static_config(config.load_steps.max(1)),
         )?
         .q;
-        let system = Damped {
-            drive: Drive::new(model),
-            damping: damping.as_ref(),
+        let drive = Drive::new(model);
+        let v0 = vec![0.0; q0.len()];
+        let equilibrium = match &damping {
+            Some(term) => DynamicState::consistent(&ModalDamped::with_term(&drive, term)?, &q0, &v0, 0.0)?,
+            None => DynamicState::consistent(&drive, &q0, &v0, 0.0)?,
         };
-        let equilibrium = DynamicState::consistent(&system, &q0, &vec![0.0; q0.len()], 0.0)?;
         let integrator = GeneralizedAlpha::new(IntegratorConfig {
             rho_inf: config.rho_inf,
             step_s: t,
@@ -283,103 +283,10 @@ impl<'a> FullFePlant<'a> {
     }
 }
 
-/// Classical viscous damping of chosen modes: f_d = Σᵢ cᵢ (Mφᵢ)(Mφᵢ)ᵀ v with cᵢ = 2ζᵢωᵢ for
-/// mass-normalised modes φᵢ, so that mode i alone gets the damping ratio ζᵢ and the other
-/// modes none. Its dense rank-k matrix stays out of the sparse iteration matrix; the plant
-/// declares it as the system's low-rank damping, which the integrator adds to its solves
-/// exactly (Sherman–Morrison–Woodbury). Left out, its share of the iteration matrix, γh·cᵢ
-/// against the mass term (up to 0.2 for the modes at the rate cap), was the contraction of
-/// every Newton iteration: seven or eight iterations per sample under the rig's noisy PID
-/// command on the single board.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModalDampingForce {
-    /// Mφᵢ of each damped mode.
-    vectors: Vec<Vec<f64>>,
-    /// cᵢ = 2ζᵢωᵢ [1/s].
-    rates: Vec<f64>,
-}
-
-impl ModalDampingForce {
-    /// Damping ratio `zeta[i]` on the mode with mass-normalised shape `shapes[i]` and angular
-    /// frequency `omega_rad_s[i]` [rad/s] of a system with mass matrix `mass`.
-    pub fn new(mass: &SparseMatrix, shapes: &[&[f64]], omega_rad_s: &[f64], zeta: &[f64]) -> Self {
-        assert!(
-            shapes.len() == omega_rad_s.len() && shapes.len() == zeta.len(),
-            "one frequency and damping ratio per mode"
-        );
-        Self {
-            vectors: shapes.iter().map(|phi| mul(mass, phi)).collect(),
-            rates: omega_rad_s.iter().zip(zeta).map(|(w, z)| 2.0 * z * w).collect(),
-        }
-    }
-
-    /// Length of the vectors (the system's coordinates).
-    pub fn dof(&self) -> usize {
-        self.vectors.first().map_or(0, Vec::len)
-    }
-
-    /// Adds f_d(v) to `out`.
-    pub fn add_force(&self, v: &[f64], out: &mut [f64]) {
-        for (u, &c) in self.vectors.iter().zip(&self.rates) {
-            let s = c * dot(u, v);
-            out.iter_mut().zip(u).for_each(|(o, ui)| *o += s * ui);
-        }
-    }
-}
-
-/// The driven model with an optional modal damping force.
-struct Damped<'d> {
-    drive: Drive<'d>,
-    damping: Option<&'d ModalDampingForce>,
-}
-
-impl Coordinates for Damped<'_> {
-    fn dof(&self) -> usize {
-        self.drive.dof()
-    }
-    fn constraint_count(&self) -> usize {
-        self.drive.constraint_count()
-    }
-    fn constraint_residual(&self, q: &[f64], out: &mut [f64]) {
-        self.drive.constraint_residual(q, out)
-    }
-    fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
-        self.drive.constraint_jacobian(q)
-    }
-    fn constraint_force_jacobian(&self, q: &[f64], lambda: &[f64]) -> Option<SparseMatrix> {
-        self.drive.constraint_force_jacobian(q, lambda)
-    }
-    fn constraint_acceleration_term(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        self.drive.constraint_acceleration_term(q, v, out)
-    }
-    fn constraint_jacobian_is_constant(&self) -> bool {
-        self.drive.constraint_jacobian_is_constant()
-    }
-}
-
-impl MechanicalSystem for Damped<'_> {
-    fn mass_matrix(&self) -> &SparseMatrix {
-        self.drive.mass_matrix()
-    }
-    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
-        self.drive.mass_mul_add(x, alpha, y)
-    }
-    fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
-        self.drive.force_residual(q, v, t, out);
-        if let Some(d) = self.damping {
-            d.add_force(v, out);
-        }
-    }
-    fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
-        self.drive.iteration_matrix(q, v, t, w)
-    }
-    fn low_rank_damping(&self) -> Option<LowRankDamping<'_>> {
-        self.damping.map(|d| LowRankDamping {
-            vectors: &d.vectors,
-            rates: &d.rates,
-        })
-    }
-}
+// Why the modal damping term is declared as low-rank (quell_dynamics::ModalDamped) rather
+// than added to the sparse iteration matrix: its share there, γh·cᵢ against the mass term (up
+// to 0.2 for the modes at the rate cap), was the contraction of every Newton iteration: seven
+// or eight iterations per sample under the rig's noisy PID command on the single board.
 
 /// A failed step as the plant reports it, with the coordinate named on the mesh.
 fn step_error(model: &Model, e: DynamicsError, time_s: f64) -> PlantError {
@@ -431,18 +338,19 @@ impl Plant for FullFePlant<'_> {
         for (&c, &u) in self.input_channels.iter().zip(inputs) {
             self.volts[c] = u;
         }
-        let system = Damped {
-            drive: Drive {
-                model: self.model,
-                extra_volts: self.volts.clone(),
-                load_gain: 1.0,
-            },
-            damping: self.damping.as_ref(),
+        let drive = Drive {
+            model: self.model,
+            extra_volts: self.volts.clone(),
+            load_gain: 1.0,
         };
         let t_end = (self.steps + 1) as f64 * self.sample_time_s;
-        self.integrator
-            .step_by(&system, &mut self.state, self.sample_time_s)
-            .map_err(|e| step_error(self.model, e, t_end))?;
+        let (h, state) = (self.sample_time_s, &mut self.state);
+        match &self.damping {
+            Some(term) => ModalDamped::with_term(&drive, term)
+                .and_then(|system| self.integrator.step_by(&system, state, h)),
+            None => self.integrator.step_by(&drive, state, h),
+        }
+        .map_err(|e| step_error(self.model, e, t_end))?;
         self.steps += 1;
         for (k, (y, y0)) in self.absolute_outputs().iter().zip(&self.rest_outputs).enumerate() {
             let v = y - y0;

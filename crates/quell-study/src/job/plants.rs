@@ -15,7 +15,7 @@
 //! Newton to keep its rate. At h = 1 ms the cap is 2ζω ≤ 400 s⁻¹, reached near 80 Hz on the
 //! boards (the reduced model's tenth mode); higher modes keep ζ ≥ 0.1 up to the thirtieth
 //! mode, enough that the rig's controllers do not destabilise them. The rig's model itself carries no Rayleigh damping; the full model
-//! adds the modal damping force of those modes ([`ModalDampingForce`]: the fem's objective
+//! adds the modal damping force of those modes ([`ModalDampingTerm`]: the fem's objective
 //! Kelvin–Voigt form fails to converge at the DAQ step and a constant αM + βK damps the
 //! second-order in-plane motion of the slope vectors, see `crate::fe_plant`), and the reduced
 //! model takes ζᵢ plus the hinge dampers' share φᵢᵀC_hφᵢ/(2ωᵢ) (the full model has the hinge
@@ -26,12 +26,11 @@
 
 use std::f64::consts::TAU;
 
-use quell_dynamics::{Coordinates, MechanicalSystem};
+use quell_dynamics::{Coordinates, MechanicalSystem, ModalDampingTerm};
 use quell_fem::piezo::Role;
 
 use super::JobError;
 use crate::build::{BuiltModel, build_model};
-use crate::fe_plant::ModalDampingForce;
 use crate::reduced::{LinearizationPoint, ModalDamping, ReducedModel, ReducedModelConfig, reduced_model};
 use quell_scenario::{Damping, Load, LoadKind, PatchRole, Scenario, TimeFunction, VoltageLoad};
 
@@ -41,7 +40,7 @@ pub(crate) struct RigModel {
     /// The structure with the bias voltage loads, the scenario's loads and damping removed.
     pub built: BuiltModel,
     /// The scenario's damping as a modal force for the full model, if it has damping.
-    pub damping: Option<ModalDampingForce>,
+    pub damping: Option<ModalDampingTerm>,
     /// The reduced model of `built` with the modal damping of C_R.
     pub reduced: ReducedModel,
     /// Where the reduced model is linearised.
@@ -150,7 +149,7 @@ fn damped_reduced(
     static_correction: bool,
     about: LinearizationPoint,
     step_s: f64,
-) -> Result<(ReducedModel, Option<ModalDampingForce>), JobError> {
+) -> Result<(ReducedModel, Option<ModalDampingTerm>), JobError> {
     let config = |damping| ReducedModelConfig {
         modes,
         damping,
@@ -178,7 +177,7 @@ fn damped_reduced(
         })
         .collect();
     let shapes: Vec<&[f64]> = basis.modes.iter().map(|m| m.shape.as_slice()).collect();
-    let force = ModalDampingForce::new(built.model.mass_matrix(), &shapes, &omega, &structural_zeta);
+    let force = ModalDampingTerm::new(built.model.mass_matrix(), &shapes, &omega, &structural_zeta);
     let zeta = structural_zeta
         .iter()
         .zip(&basis.damping_ratios)
