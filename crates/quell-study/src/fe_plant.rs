@@ -1,6 +1,6 @@
 //! The finite-element model of a scenario as the rig's [`Plant`], two ways:
 //!
-//! - [`ReducedFePlant`]: the reduced modal state-space model ([`crate::reduced`]), sampled
+//! - [`reduced_plant`]: the reduced modal state-space model ([`crate::reduced`]), sampled
 //!   exactly by zero-order hold at the DAQ rate ([`StateSpacePlant`]). Linear and fast: the
 //!   identification, the GA and the test matrix run on it.
 //! - [`FullFePlant`]: the full nonlinear ANCF model stepped by generalized-α at the DAQ rate.
@@ -73,49 +73,17 @@ pub enum FePlantError {
     Dynamics(#[from] DynamicsError),
 }
 
-/// The reduced FE model on the rig: a [`StateSpacePlant`] with the scenario's channel names.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReducedFePlant {
-    inner: StateSpacePlant,
-}
-
-impl ReducedFePlant {
-    /// The reduced model's plant layout with the laser at probe `laser_probe`, sampled at
-    /// `sample_time_s` \[s\] (optionally in substeps of `substep_s` \[s\], key `plant.substep_s`).
-    pub fn new(
-        reduced: &ReducedModel,
-        laser_probe: &str,
-        sample_time_s: f64,
-        substep_s: Option<f64>,
-    ) -> Result<Self, FePlantError> {
-        let (model, channels) = reduced.plant_model(laser_probe)?;
-        Ok(Self {
-            inner: StateSpacePlant::new(&model, channels, sample_time_s, substep_s)?,
-        })
-    }
-
-    /// The sampled state-space plant.
-    pub fn state_space(&self) -> &StateSpacePlant {
-        &self.inner
-    }
-}
-
-impl Plant for ReducedFePlant {
-    fn sample_time_s(&self) -> f64 {
-        self.inner.sample_time_s()
-    }
-    fn channels(&self) -> &PlantChannels {
-        self.inner.channels()
-    }
-    fn reset(&mut self) {
-        self.inner.reset()
-    }
-    fn time_s(&self) -> f64 {
-        self.inner.time_s()
-    }
-    fn step(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), PlantError> {
-        self.inner.step(inputs, outputs)
-    }
+/// The reduced FE model on the rig: its plant layout with the laser at probe `laser_probe`
+/// (channels named after the scenario's patches and probe), sampled exactly at
+/// `sample_time_s` \[s\] (optionally in substeps of `substep_s` \[s\], key `plant.substep_s`).
+pub fn reduced_plant(
+    reduced: &ReducedModel,
+    laser_probe: &str,
+    sample_time_s: f64,
+    substep_s: Option<f64>,
+) -> Result<StateSpacePlant, FePlantError> {
+    let (model, channels) = reduced.plant_model(laser_probe)?;
+    Ok(StateSpacePlant::new(&model, channels, sample_time_s, substep_s)?)
 }
 
 /// Settings of [`FullFePlant`].

@@ -13,7 +13,8 @@ use super::JobError;
 use super::plants::RigModel;
 use super::progress::{Observed, ProgressFn};
 use super::result::Confirmation;
-use crate::fe_plant::{FullFePlant, FullPlantConfig, ReducedFePlant};
+use crate::fe_plant::{FullFePlant, FullPlantConfig};
+use quell_rig::plant::StateSpacePlant;
 use quell_rig::protocol::{MetricsConfig, TestKind, evaluate, run_test};
 use quell_rig::rig::{Rig, RigConfig, RigError};
 use quell_scenario::PlantSettings;
@@ -36,7 +37,7 @@ pub(crate) struct ConfirmSettings<'a> {
 
 /// Runs the confirmation of `tuned` on `rig` (reduced) and on the full model of `model`.
 pub(crate) fn confirm(
-    rig: &Rig<ReducedFePlant>,
+    rig: &Rig<StateSpacePlant>,
     model: &RigModel,
     tuned: &PidConfig,
     s: &ConfirmSettings<'_>,

@@ -4,6 +4,7 @@
 //! them (laser feedback; no calibration, identification or tuning), and the full nonlinear
 //! model on the same rig, as the study's confirmation builds it.
 
+use quell_rig::plant::StateSpacePlant;
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::Rig;
 use quell_scenario::Scenario;
@@ -12,7 +13,7 @@ use super::confirm::full_plant;
 use super::plants::RigModel;
 use super::{JobConfig, JobError, plants, references, settings};
 use crate::build::build_model;
-use crate::fe_plant::{FullFePlant, ReducedFePlant};
+use crate::fe_plant::{FullFePlant, reduced_plant};
 use crate::reduced::ReducedModel;
 use quell_scenario::PlantSettings;
 
@@ -20,7 +21,7 @@ use quell_scenario::PlantSettings;
 #[derive(Debug, Clone)]
 pub struct StudyRig {
     /// The reduced plant on the rig with the resolved rig settings (laser feedback).
-    pub rig: Rig<ReducedFePlant>,
+    pub rig: Rig<StateSpacePlant>,
     /// The protocol's tests with their model-dependent defaults, in scenario order.
     pub tests: Vec<TestKind>,
     model: RigModel,
@@ -58,7 +59,7 @@ pub fn study_rig(scenario: &Scenario) -> Result<StudyRig, JobError> {
     )?;
     settings::check_patches(scenario, &model)?;
     let resolved = settings::resolve(scenario, &JobConfig::default(), &model)?;
-    let plant = ReducedFePlant::new(
+    let plant = reduced_plant(
         &model.reduced,
         &study.rig.laser_probe,
         resolved.rig.daq.sample_time_s(),

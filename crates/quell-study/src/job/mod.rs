@@ -42,11 +42,11 @@ use quell_fem::piezo::Role;
 
 use crate::analysis::{ModeSummary, solve_modes};
 use crate::build::build_model;
-use crate::fe_plant::ReducedFePlant;
+use crate::fe_plant::reduced_plant;
 use crate::placement::density_map;
 use crate::reduced::ReducedModel;
 use plants::RigModel;
-use quell_rig::plant::Plant;
+use quell_rig::plant::{Plant, StateSpacePlant};
 use quell_rig::protocol::SETTLING_DEFINITION;
 use quell_rig::rig::{
     ControllerSpec, Feedback, ModalCoupling, Rig, analyze_controller, calibrate_sensor, loop_plant,
@@ -84,7 +84,7 @@ pub fn run_study(
     )?;
     settings::check_patches(scenario, &model)?;
     let settings = settings::resolve(scenario, config, &model)?;
-    let plant = ReducedFePlant::new(
+    let plant = reduced_plant(
         &model.reduced,
         &study.rig.laser_probe,
         settings.rig.daq.sample_time_s(),
@@ -209,7 +209,7 @@ pub fn run_study(
 /// the reduced model's coupling in the calibration mode, and switches the rig to MFC feedback
 /// if configured.
 fn calibrate(
-    rig: &mut Rig<ReducedFePlant>,
+    rig: &mut Rig<StateSpacePlant>,
     reduced: &ReducedModel,
     laser_probe: &str,
     settings: &Settings,

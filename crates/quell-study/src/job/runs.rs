@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::JobError;
 use super::progress::{Progress, ProgressFn, Stage};
 use super::result::{Run, TestSummary};
-use crate::fe_plant::ReducedFePlant;
+use quell_rig::plant::StateSpacePlant;
 use quell_rig::protocol::{MetricsConfig, TestKind, TestRecord, compare, evaluate, run_test, spectra};
 use quell_rig::rig::{ControllerSpec, Rig, RigConfig};
 
@@ -24,7 +24,7 @@ pub(crate) struct PatchRatings {
 /// Every (test, controller) run: the summaries and the records, test-major; each run's
 /// driven voltages are compared with the patches' `ratings`.
 pub(crate) fn run_matrix(
-    rig: &Rig<ReducedFePlant>,
+    rig: &Rig<StateSpacePlant>,
     tests: &[TestKind],
     controllers: &[(String, ControllerSpec)],
     ratings: &PatchRatings,
