@@ -1,16 +1,18 @@
 //! The finite-element model of a scenario as the rig's [`Plant`], two ways:
 //!
-//! - [`ReducedFePlant`]: the reduced modal state-space model ([`crate::reduced`]), sampled
+//! - [`reduced_plant`]: the reduced modal state-space model ([`crate::reduced`]), sampled
 //!   exactly by zero-order hold at the DAQ rate ([`StateSpacePlant`]). Linear and fast: the
 //!   identification, the GA and the test matrix run on it.
 //! - [`FullFePlant`]: the full nonlinear ANCF model stepped by generalized-α at the DAQ rate.
-//!   It starts at rest in the static equilibrium under the amplifier bias on every driven patch
-//!   (actuators and exciter), holds `Drive::extra_volts = bias + input` over each sample and
-//!   outputs the deviations from that equilibrium. Slow (one implicit step per sample): the
+//!   It starts at rest in the static equilibrium under the model's own (constant) loads — on
+//!   the rig, the amplifier bias on every driven patch as voltage loads and gravity if the rig
+//!   has it ([`crate::job`]'s rig model) — holds `Drive::extra_volts = input` (the deviations
+//!   from the bias) over each sample with those loads on, and outputs the deviations from that
+//!   equilibrium. Slow (one implicit step per sample): the
 //!   study uses it to confirm the tuned controller. Its damping is the model's own (Rayleigh
 //!   as Kelvin–Voigt strain-rate damping, hinge dampers) or, with
 //!   [`FullFePlant::with_modal_damping`], a classical modal damping force added to an
-//!   undamped model ([`ModalDampingForce`]).
+//!   undamped model ([`ModalDampingTerm`], through `quell_dynamics::ModalDamped`).
 //!
 //! Why modal and not a constant Rayleigh matrix αM + βK: with absolute nodal coordinates a
 //! bending vibration moves the slope vectors in-plane at second order in the amplitude
@@ -24,16 +26,15 @@
 //! Both follow the channel layout of [`quell_rig::plant`]: inputs `[actuator patches…, the one
 //! disturbance patch]` \[V\] in scenario order, outputs `[laser probe, sensor patches…]`. The
 //! laser reads the probe's displacement along its panel's reference normal \[m\]; a sensor its
-//! open-circuit voltage V = −Q/C_p \[V\] (`quell_fem::piezo::sensor_voltage`). The scenario's own
-//! loads (mechanical and voltage loads) are not part of either plant: the reduced model is
-//! linearised about the reference and only its patch-voltage inputs are used, the full model
-//! runs with `Drive::load_gain = 0`.
+//! open-circuit voltage V = −Q/C_p \[V\] (`quell_fem::piezo::sensor_voltage`). The model's loads
+//! set the operating point of both: the reduced model is linearised about their static
+//! equilibrium (or the reference) and only its patch-voltage inputs are used; the full model
+//! keeps them on (`Drive::load_gain = 1`), so they must be constant in time.
 
 use quell_dynamics::integrator::StepNewtonConfig;
-use quell_dynamics::sparse::{dot, mul};
 use quell_dynamics::{
-    Coordinates, DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, LowRankDamping,
-    MatrixWeights, MechanicalSystem, SparseMatrix, StaticSystem, solve_static,
+    DynamicState, DynamicsError, GeneralizedAlpha, IntegratorConfig, ModalDamped, ModalDampingTerm,
+    solve_static,
 };
 use quell_fem::Model;
 use quell_fem::model::Drive;
@@ -72,49 +73,17 @@ pub enum FePlantError {
     Dynamics(#[from] DynamicsError),
 }
 
-/// The reduced FE model on the rig: a [`StateSpacePlant`] with the scenario's channel names.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReducedFePlant {
-    inner: StateSpacePlant,
-}
-
-impl ReducedFePlant {
-    /// The reduced model's plant layout with the laser at probe `laser_probe`, sampled at
-    /// `sample_time_s` \[s\] (optionally in substeps of `substep_s` \[s\], key `plant.substep_s`).
-    pub fn new(
-        reduced: &ReducedModel,
-        laser_probe: &str,
-        sample_time_s: f64,
-        substep_s: Option<f64>,
-    ) -> Result<Self, FePlantError> {
-        let (model, channels) = reduced.plant_model(laser_probe)?;
-        Ok(Self {
-            inner: StateSpacePlant::new(&model, channels, sample_time_s, substep_s)?,
-        })
-    }
-
-    /// The sampled state-space plant.
-    pub fn state_space(&self) -> &StateSpacePlant {
-        &self.inner
-    }
-}
-
-impl Plant for ReducedFePlant {
-    fn sample_time_s(&self) -> f64 {
-        self.inner.sample_time_s()
-    }
-    fn channels(&self) -> &PlantChannels {
-        self.inner.channels()
-    }
-    fn reset(&mut self) {
-        self.inner.reset()
-    }
-    fn time_s(&self) -> f64 {
-        self.inner.time_s()
-    }
-    fn step(&mut self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), PlantError> {
-        self.inner.step(inputs, outputs)
-    }
+/// The reduced FE model on the rig: its plant layout with the laser at probe `laser_probe`
+/// (channels named after the scenario's patches and probe), sampled exactly at
+/// `sample_time_s` \[s\] (optionally in substeps of `substep_s` \[s\], key `plant.substep_s`).
+pub fn reduced_plant(
+    reduced: &ReducedModel,
+    laser_probe: &str,
+    sample_time_s: f64,
+    substep_s: Option<f64>,
+) -> Result<StateSpacePlant, FePlantError> {
+    let (model, channels) = reduced.plant_model(laser_probe)?;
+    Ok(StateSpacePlant::new(&model, channels, sample_time_s, substep_s)?)
 }
 
 /// Settings of [`FullFePlant`].
@@ -129,12 +98,8 @@ pub struct FullPlantConfig {
     pub substep_s: Option<f64>,
     /// Spectral radius ρ∞ of generalized-α (default 0.9).
     pub rho_inf: f64,
-    /// Amplifier bias on every actuator patch \[V\] (default 500).
-    pub actuator_bias_v: f64,
-    /// Amplifier bias on the exciter patch \[V\] (default 500).
-    pub exciter_bias_v: f64,
-    /// Load steps of the static solve under the bias (default 2).
-    pub bias_load_steps: usize,
+    /// Load steps of the static solve under the model's loads (default 2).
+    pub load_steps: usize,
     /// Newton settings of each integration step (default: quell-dynamics' defaults).
     pub newton: StepNewtonConfig,
 }
@@ -146,9 +111,7 @@ impl Default for FullPlantConfig {
             sample_time_s: 1e-3,
             substep_s: None,
             rho_inf: 0.9,
-            actuator_bias_v: 500.0,
-            exciter_bias_v: 500.0,
-            bias_load_steps: 2,
+            load_steps: 2,
             newton: StepNewtonConfig::default(),
         }
     }
@@ -161,13 +124,12 @@ pub struct FullFePlant<'a> {
     sensors: Vec<&'a Patch>,
     /// Model channel of each plant input (actuators, then the exciter).
     input_channels: Vec<usize>,
-    /// Bias volts of every model channel [V].
-    bias_volts: Vec<f64>,
+    /// Extra volts of every model channel: the held inputs [V].
     volts: Vec<f64>,
     probe: usize,
     axis: [f64; 3],
     /// A modal damping force added to the model's forces, if any.
-    damping: Option<ModalDampingForce>,
+    damping: Option<ModalDampingTerm>,
     integrator: GeneralizedAlpha,
     equilibrium: DynamicState,
     state: DynamicState,
@@ -179,7 +141,8 @@ pub struct FullFePlant<'a> {
 }
 
 impl<'a> FullFePlant<'a> {
-    /// The plant at rest in the biased equilibrium of `built`, with the model's own damping.
+    /// The plant at rest in the static equilibrium of `built` under its own loads, with the
+    /// model's own damping.
     pub fn new(built: &'a BuiltModel, config: &FullPlantConfig) -> Result<Self, FePlantError> {
         Self::build(built, None, config)
     }
@@ -188,7 +151,7 @@ impl<'a> FullFePlant<'a> {
     /// `built`, which should then carry no Rayleigh damping itself.
     pub fn with_modal_damping(
         built: &'a BuiltModel,
-        damping: ModalDampingForce,
+        damping: ModalDampingTerm,
         config: &FullPlantConfig,
     ) -> Result<Self, FePlantError> {
         assert_eq!(damping.dof(), built.model.free_dof(), "damping vectors' length");
@@ -197,7 +160,7 @@ impl<'a> FullFePlant<'a> {
 
     fn build(
         built: &'a BuiltModel,
-        damping: Option<ModalDampingForce>,
+        damping: Option<ModalDampingTerm>,
         config: &FullPlantConfig,
     ) -> Result<Self, FePlantError> {
         let model = &built.model;
@@ -226,21 +189,18 @@ impl<'a> FullFePlant<'a> {
             });
         };
         let sensors: Vec<&Patch> = with_role(Role::Sensor).collect();
-        let mut bias_volts = model.zero_volts();
-        for p in &actuators {
-            bias_volts[p.channel] = config.actuator_bias_v;
-        }
-        bias_volts[exciter.channel] = config.exciter_bias_v;
-        let q0 = biased_equilibrium(model, &bias_volts, config.bias_load_steps)?;
-        let system = Damped {
-            drive: Drive {
-                model,
-                extra_volts: bias_volts.clone(),
-                load_gain: 0.0,
-            },
-            damping: damping.as_ref(),
+        let q0 = solve_static(
+            model,
+            &model.reference_coordinates(),
+            &static_config(config.load_steps.max(1)),
+        )?
+        .q;
+        let drive = Drive::new(model);
+        let v0 = vec![0.0; q0.len()];
+        let equilibrium = match &damping {
+            Some(term) => DynamicState::consistent(&ModalDamped::with_term(&drive, term)?, &q0, &v0, 0.0)?,
+            None => DynamicState::consistent(&drive, &q0, &v0, 0.0)?,
         };
-        let equilibrium = DynamicState::consistent(&system, &q0, &vec![0.0; q0.len()], 0.0)?;
         let integrator = GeneralizedAlpha::new(IntegratorConfig {
             rho_inf: config.rho_inf,
             step_s: t,
@@ -260,8 +220,7 @@ impl<'a> FullFePlant<'a> {
                 sensors: sensors.iter().map(|p| p.name.clone()).collect(),
             },
             sensors,
-            volts: bias_volts.clone(),
-            bias_volts,
+            volts: model.zero_volts(),
             probe,
             axis: model.mesh().panels[panel].normal(),
             damping,
@@ -292,153 +251,10 @@ impl<'a> FullFePlant<'a> {
     }
 }
 
-/// The static equilibrium with every channel at `volts` (reached in `load_steps` equal
-/// voltage steps) and the scenario's loads off.
-fn biased_equilibrium(model: &Model, volts: &[f64], load_steps: usize) -> Result<Vec<f64>, DynamicsError> {
-    let system = Biased { model, volts };
-    Ok(solve_static(
-        &system,
-        &model.reference_coordinates(),
-        &static_config(load_steps.max(1)),
-    )?
-    .q)
-}
-
-/// The model with the channel voltages `load_factor · volts` as its only load.
-struct Biased<'m> {
-    model: &'m Model,
-    volts: &'m [f64],
-}
-
-impl Biased<'_> {
-    fn scaled(&self, s: f64) -> Vec<f64> {
-        self.volts.iter().map(|v| s * v).collect()
-    }
-}
-
-impl Coordinates for Biased<'_> {
-    fn dof(&self) -> usize {
-        self.model.free_dof()
-    }
-    fn constraint_count(&self) -> usize {
-        self.model.constraint_count()
-    }
-    fn constraint_residual(&self, q: &[f64], out: &mut [f64]) {
-        self.model.constraint_residual(q, out)
-    }
-    fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
-        self.model.constraint_jacobian(q)
-    }
-}
-
-impl StaticSystem for Biased<'_> {
-    fn static_residual(&self, q: &[f64], load_factor: f64, out: &mut [f64]) {
-        self.model.internal_force_at(q, &self.scaled(load_factor), out);
-        self.model.add_hinge_forces(q, &[], out);
-    }
-    fn static_tangent(&self, q: &[f64], load_factor: f64) -> SparseMatrix {
-        self.model
-            .weighted_tangent_at(q, &self.scaled(load_factor), 0.0, MatrixWeights::STIFFNESS)
-    }
-}
-
-/// Classical viscous damping of chosen modes: f_d = Σᵢ cᵢ (Mφᵢ)(Mφᵢ)ᵀ v with cᵢ = 2ζᵢωᵢ for
-/// mass-normalised modes φᵢ, so that mode i alone gets the damping ratio ζᵢ and the other
-/// modes none. Its dense rank-k matrix stays out of the sparse iteration matrix; the plant
-/// declares it as the system's low-rank damping, which the integrator adds to its solves
-/// exactly (Sherman–Morrison–Woodbury). Left out, its share of the iteration matrix, γh·cᵢ
-/// against the mass term (up to 0.2 for the modes at the rate cap), was the contraction of
-/// every Newton iteration: seven or eight iterations per sample under the rig's noisy PID
-/// command on the single board.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModalDampingForce {
-    /// Mφᵢ of each damped mode.
-    vectors: Vec<Vec<f64>>,
-    /// cᵢ = 2ζᵢωᵢ [1/s].
-    rates: Vec<f64>,
-}
-
-impl ModalDampingForce {
-    /// Damping ratio `zeta[i]` on the mode with mass-normalised shape `shapes[i]` and angular
-    /// frequency `omega_rad_s[i]` [rad/s] of a system with mass matrix `mass`.
-    pub fn new(mass: &SparseMatrix, shapes: &[&[f64]], omega_rad_s: &[f64], zeta: &[f64]) -> Self {
-        assert!(
-            shapes.len() == omega_rad_s.len() && shapes.len() == zeta.len(),
-            "one frequency and damping ratio per mode"
-        );
-        Self {
-            vectors: shapes.iter().map(|phi| mul(mass, phi)).collect(),
-            rates: omega_rad_s.iter().zip(zeta).map(|(w, z)| 2.0 * z * w).collect(),
-        }
-    }
-
-    /// Length of the vectors (the system's coordinates).
-    pub fn dof(&self) -> usize {
-        self.vectors.first().map_or(0, Vec::len)
-    }
-
-    /// Adds f_d(v) to `out`.
-    pub fn add_force(&self, v: &[f64], out: &mut [f64]) {
-        for (u, &c) in self.vectors.iter().zip(&self.rates) {
-            let s = c * dot(u, v);
-            out.iter_mut().zip(u).for_each(|(o, ui)| *o += s * ui);
-        }
-    }
-}
-
-/// The driven model with an optional modal damping force.
-struct Damped<'d> {
-    drive: Drive<'d>,
-    damping: Option<&'d ModalDampingForce>,
-}
-
-impl Coordinates for Damped<'_> {
-    fn dof(&self) -> usize {
-        self.drive.dof()
-    }
-    fn constraint_count(&self) -> usize {
-        self.drive.constraint_count()
-    }
-    fn constraint_residual(&self, q: &[f64], out: &mut [f64]) {
-        self.drive.constraint_residual(q, out)
-    }
-    fn constraint_jacobian(&self, q: &[f64]) -> SparseMatrix {
-        self.drive.constraint_jacobian(q)
-    }
-    fn constraint_force_jacobian(&self, q: &[f64], lambda: &[f64]) -> Option<SparseMatrix> {
-        self.drive.constraint_force_jacobian(q, lambda)
-    }
-    fn constraint_acceleration_term(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        self.drive.constraint_acceleration_term(q, v, out)
-    }
-    fn constraint_jacobian_is_constant(&self) -> bool {
-        self.drive.constraint_jacobian_is_constant()
-    }
-}
-
-impl MechanicalSystem for Damped<'_> {
-    fn mass_matrix(&self) -> &SparseMatrix {
-        self.drive.mass_matrix()
-    }
-    fn mass_mul_add(&self, x: &[f64], alpha: f64, y: &mut [f64]) {
-        self.drive.mass_mul_add(x, alpha, y)
-    }
-    fn force_residual(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
-        self.drive.force_residual(q, v, t, out);
-        if let Some(d) = self.damping {
-            d.add_force(v, out);
-        }
-    }
-    fn iteration_matrix(&self, q: &[f64], v: &[f64], t: f64, w: MatrixWeights) -> SparseMatrix {
-        self.drive.iteration_matrix(q, v, t, w)
-    }
-    fn low_rank_damping(&self) -> Option<LowRankDamping<'_>> {
-        self.damping.map(|d| LowRankDamping {
-            vectors: &d.vectors,
-            rates: &d.rates,
-        })
-    }
-}
+// Why the modal damping term is declared as low-rank (quell_dynamics::ModalDamped) rather
+// than added to the sparse iteration matrix: its share there, γh·cᵢ against the mass term (up
+// to 0.2 for the modes at the rate cap), was the contraction of every Newton iteration: seven
+// or eight iterations per sample under the rig's noisy PID command on the single board.
 
 /// A failed step as the plant reports it, with the coordinate named on the mesh.
 fn step_error(model: &Model, e: DynamicsError, time_s: f64) -> PlantError {
@@ -476,7 +292,7 @@ impl Plant for FullFePlant<'_> {
 
     fn reset(&mut self) {
         self.state = self.equilibrium.clone();
-        self.volts.copy_from_slice(&self.bias_volts);
+        self.volts.fill(0.0);
         self.steps = 0;
     }
 
@@ -488,20 +304,21 @@ impl Plant for FullFePlant<'_> {
         assert_eq!(inputs.len(), self.input_channels.len(), "plant inputs");
         assert_eq!(outputs.len(), self.channels.n_outputs(), "plant outputs");
         for (&c, &u) in self.input_channels.iter().zip(inputs) {
-            self.volts[c] = self.bias_volts[c] + u;
+            self.volts[c] = u;
         }
-        let system = Damped {
-            drive: Drive {
-                model: self.model,
-                extra_volts: self.volts.clone(),
-                load_gain: 0.0,
-            },
-            damping: self.damping.as_ref(),
+        let drive = Drive {
+            model: self.model,
+            extra_volts: self.volts.clone(),
+            load_gain: 1.0,
         };
         let t_end = (self.steps + 1) as f64 * self.sample_time_s;
-        self.integrator
-            .step_by(&system, &mut self.state, self.sample_time_s)
-            .map_err(|e| step_error(self.model, e, t_end))?;
+        let (h, state) = (self.sample_time_s, &mut self.state);
+        match &self.damping {
+            Some(term) => ModalDamped::with_term(&drive, term)
+                .and_then(|system| self.integrator.step_by(&system, state, h)),
+            None => self.integrator.step_by(&drive, state, h),
+        }
+        .map_err(|e| step_error(self.model, e, t_end))?;
         self.steps += 1;
         for (k, (y, y0)) in self.absolute_outputs().iter().zip(&self.rest_outputs).enumerate() {
             let v = y - y0;

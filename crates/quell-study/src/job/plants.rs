@@ -1,6 +1,7 @@
-//! The rig's model of a scenario: the scenario's structure with its own loads removed and the
-//! amplifier bias on every driven patch as constant voltage loads, so that the reduced model
-//! is linearised about the same biased equilibrium the full model starts from. If that
+//! The rig's model of a scenario: the scenario's structure with its own loads removed, the
+//! amplifier bias on every driven patch as constant voltage loads and, if the rig has gravity
+//! (`[rig] gravity_m_s2`), a constant gravity load, so that the reduced model is linearised
+//! about the same equilibrium the full model starts from (the full plant keeps these loads on). If that
 //! linearisation fails (the static solve or the modal analysis at the biased state), the
 //! reduced model falls back to the reference configuration and says so.
 //!
@@ -14,7 +15,7 @@
 //! Newton to keep its rate. At h = 1 ms the cap is 2ζω ≤ 400 s⁻¹, reached near 80 Hz on the
 //! boards (the reduced model's tenth mode); higher modes keep ζ ≥ 0.1 up to the thirtieth
 //! mode, enough that the rig's controllers do not destabilise them. The rig's model itself carries no Rayleigh damping; the full model
-//! adds the modal damping force of those modes ([`ModalDampingForce`]: the fem's objective
+//! adds the modal damping force of those modes ([`ModalDampingTerm`]: the fem's objective
 //! Kelvin–Voigt form fails to converge at the DAQ step and a constant αM + βK damps the
 //! second-order in-plane motion of the slope vectors, see `crate::fe_plant`), and the reduced
 //! model takes ζᵢ plus the hinge dampers' share φᵢᵀC_hφᵢ/(2ωᵢ) (the full model has the hinge
@@ -25,14 +26,13 @@
 
 use std::f64::consts::TAU;
 
-use quell_dynamics::{Coordinates, MechanicalSystem};
+use quell_dynamics::{Coordinates, MechanicalSystem, ModalDampingTerm};
 use quell_fem::piezo::Role;
 
 use super::JobError;
 use crate::build::{BuiltModel, build_model};
-use crate::fe_plant::ModalDampingForce;
 use crate::reduced::{LinearizationPoint, ModalDamping, ReducedModel, ReducedModelConfig, reduced_model};
-use quell_scenario::{Damping, PatchRole, Scenario, TimeFunction, VoltageLoad};
+use quell_scenario::{Damping, Load, LoadKind, PatchRole, Scenario, TimeFunction, VoltageLoad};
 
 /// The model on the rig and its reduced form.
 #[derive(Debug, Clone)]
@@ -40,11 +40,13 @@ pub(crate) struct RigModel {
     /// The structure with the bias voltage loads, the scenario's loads and damping removed.
     pub built: BuiltModel,
     /// The scenario's damping as a modal force for the full model, if it has damping.
-    pub damping: Option<ModalDampingForce>,
+    pub damping: Option<ModalDampingTerm>,
     /// The reduced model of `built` with the modal damping of C_R.
     pub reduced: ReducedModel,
     /// Where the reduced model is linearised.
     pub linearization: String,
+    /// The rig's gravity \[m/s²\], if any (one of `built`'s loads).
+    pub gravity_m_s2: Option<[f64; 3]>,
 }
 
 /// The bias voltage loads: `actuator_bias_v` on every actuator, `exciter_bias_v` on the
@@ -69,7 +71,17 @@ fn bias_loads(scenario: &Scenario, actuator_bias_v: f64, exciter_bias_v: f64) ->
         .collect()
 }
 
-/// The rig's model with the amplifier biases; notes on fallbacks. `step_s` is the full model's
+/// The rig's gravity (`[rig] gravity_m_s2`) as a constant load on every panel, if it has any.
+fn rig_gravity(scenario: &Scenario) -> Option<Load> {
+    let acceleration_m_s2 = scenario.study.rig.gravity_m_s2?;
+    Some(Load {
+        label: Some("rig gravity".to_owned()),
+        kind: LoadKind::Gravity { acceleration_m_s2 },
+        time: TimeFunction::Constant,
+    })
+}
+
+/// The rig's model with the amplifier biases (and the rig's gravity, if set); notes on fallbacks. `step_s` is the full model's
 /// integration step [s].
 pub(crate) fn rig_model(
     scenario: &Scenario,
@@ -84,9 +96,10 @@ pub(crate) fn rig_model(
     s.voltage_loads.clear();
     let damping = std::mem::take(&mut s.damping);
     s.voltage_loads = bias_loads(scenario, actuator_bias_v, exciter_bias_v);
+    s.loads.extend(rig_gravity(scenario));
     let built = build_model(&s)?;
     let mut notes = Vec::new();
-    let biased = !s.voltage_loads.is_empty();
+    let biased = !s.voltage_loads.is_empty() || !s.loads.is_empty();
     let about = LinearizationPoint::StaticEquilibrium {
         load_steps: scenario.analysis.load_steps,
     };
@@ -115,6 +128,7 @@ pub(crate) fn rig_model(
             damping,
             reduced,
             linearization,
+            gravity_m_s2: scenario.study.rig.gravity_m_s2,
         },
         notes,
     ))
@@ -135,7 +149,7 @@ fn damped_reduced(
     static_correction: bool,
     about: LinearizationPoint,
     step_s: f64,
-) -> Result<(ReducedModel, Option<ModalDampingForce>), JobError> {
+) -> Result<(ReducedModel, Option<ModalDampingTerm>), JobError> {
     let config = |damping| ReducedModelConfig {
         modes,
         damping,
@@ -163,7 +177,7 @@ fn damped_reduced(
         })
         .collect();
     let shapes: Vec<&[f64]> = basis.modes.iter().map(|m| m.shape.as_slice()).collect();
-    let force = ModalDampingForce::new(built.model.mass_matrix(), &shapes, &omega, &structural_zeta);
+    let force = ModalDampingTerm::new(built.model.mass_matrix(), &shapes, &omega, &structural_zeta);
     let zeta = structural_zeta
         .iter()
         .zip(&basis.damping_ratios)

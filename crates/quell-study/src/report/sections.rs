@@ -67,6 +67,15 @@ fn model(r: &StudyResult, meta: &Meta, figs: &Figures<'_>) -> Section {
         rig.laser_probe,
         rig.settling_estimate_s
     ));
+    paragraphs.push(match rig.gravity_m_s2 {
+        None => "Gravity: not modelled on the rig (`[rig] gravity_m_s2` unset): no sag or \
+                 stiffening from the panels' weight."
+            .to_owned(),
+        Some([x, y, z]) => format!(
+            "Gravity: ({x}, {y}, {z}) m/s² in the model's axes on every panel's mass, in the \
+             rig's equilibrium, the reduced model's linearisation and the full model."
+        ),
+    });
     Section {
         heading: "Scenario and model".into(),
         paragraphs,
@@ -125,8 +134,15 @@ fn identification(r: &StudyResult) -> Section {
     ];
     if let Some(c) = &r.calibration {
         paragraphs.push(format!(
-            "MFC sensor calibration against the laser at {:.4} Hz: {:.5} mm/V, phase {:+.2}° relative to the displacement.",
-            c.frequency_hz, c.mm_per_v, c.phase_deg
+            "MFC sensor calibration at {:.4} Hz: {:.5} mm/V from the model (sign and scale of the \
+             mode's sensor-to-laser coupling through the divider chain); the sine test against the \
+             laser measured {:.5} mm/V ({:+.2} % from the model), phase {:+.2}° relative to the \
+             displacement.",
+            c.frequency_hz,
+            c.mm_per_v,
+            c.measured_mm_per_v,
+            100.0 * (c.measured_mm_per_v / c.mm_per_v - 1.0),
+            c.phase_deg
         ));
     }
     paragraphs.extend(m.warnings.iter().map(|w| format!("Identification warning: {w}")));
