@@ -11,9 +11,8 @@ use quell_scenario::Scenario;
 
 use super::confirm::full_plant;
 use super::plants::RigModel;
-use super::{JobConfig, JobError, plants, references, settings};
-use crate::build::build_model;
-use crate::fe_plant::{FullFePlant, reduced_plant};
+use super::{JobConfig, JobError};
+use crate::fe_plant::FullFePlant;
 use crate::reduced::ReducedModel;
 use quell_scenario::PlantSettings;
 
@@ -47,29 +46,12 @@ impl StudyRig {
 
 /// The study's rig of `scenario` (see the module documentation).
 pub fn study_rig(scenario: &Scenario) -> Result<StudyRig, JobError> {
-    references::check_references(scenario, &build_model(scenario)?)?;
-    let study = &scenario.study;
-    let (model, _notes) = plants::rig_model(
-        scenario,
-        study.rig.amplifier.bias_v,
-        study.rig.exciter_amplifier.bias_v,
-        study.plant.modes,
-        study.plant.static_correction,
-        study.plant.substep_s.unwrap_or(study.rig.daq.sample_time_s()),
-    )?;
-    settings::check_patches(scenario, &model)?;
-    let resolved = settings::resolve(scenario, &JobConfig::default(), &model)?;
-    let plant = reduced_plant(
-        &model.reduced,
-        &study.rig.laser_probe,
-        resolved.rig.daq.sample_time_s(),
-        study.plant.substep_s,
-    )?;
+    let setup = super::setup(scenario, &JobConfig::default())?;
     Ok(StudyRig {
-        rig: Rig::new(plant, resolved.rig)?,
-        tests: resolved.tests,
-        model,
-        laser_probe: study.rig.laser_probe.clone(),
-        plant: study.plant,
+        rig: setup.rig,
+        tests: setup.settings.tests,
+        model: setup.model,
+        laser_probe: scenario.study.rig.laser_probe.clone(),
+        plant: scenario.study.plant,
     })
 }

@@ -41,7 +41,6 @@ use quell_control::controller::PidConfig;
 use quell_fem::piezo::Role;
 
 use crate::analysis::{ModeSummary, solve_modes};
-use crate::build::build_model;
 use crate::fe_plant::reduced_plant;
 use crate::placement::density_map;
 use crate::reduced::ReducedModel;
@@ -68,29 +67,17 @@ pub fn run_study(
     let mut timing = Timing::default();
     let step = |stage, done, total| progress(Progress { stage, done, total });
     step(Stage::Model, 0, 3);
-    let built = build_model(scenario)?;
-    references::check_references(scenario, &built)?;
-    let q_ref = built.model.reference_coordinates();
-    let modes = solve_modes(&built.model, &q_ref, scenario.analysis.modes, 0.0)?;
+    let Setup {
+        model,
+        mut notes,
+        settings,
+        mut rig,
+    } = setup(scenario, config)?;
     step(Stage::Model, 1, 3);
     let study = &scenario.study;
-    let (model, mut notes) = plants::rig_model(
-        scenario,
-        study.rig.amplifier.bias_v,
-        study.rig.exciter_amplifier.bias_v,
-        study.plant.modes,
-        study.plant.static_correction,
-        study.plant.substep_s.unwrap_or(study.rig.daq.sample_time_s()),
-    )?;
-    settings::check_patches(scenario, &model)?;
-    let settings = settings::resolve(scenario, config, &model)?;
-    let plant = reduced_plant(
-        &model.reduced,
-        &study.rig.laser_probe,
-        settings.rig.daq.sample_time_s(),
-        study.plant.substep_s,
-    )?;
-    let mut rig = Rig::new(plant, settings.rig.clone())?;
+    let built = &model.built;
+    let q_ref = built.model.reference_coordinates();
+    let modes = solve_modes(&built.model, &q_ref, scenario.analysis.modes, 0.0)?;
     step(Stage::Model, 3, 3);
     timing.model_s = started.elapsed().as_secs_f64();
 
@@ -198,10 +185,50 @@ pub fn run_study(
         notes,
         settling_definition: SETTLING_DEFINITION.to_owned(),
         timing,
-        mode_shapes: shapes::mode_shapes(&built.model, &modes, SHAPES_SHOWN),
-        strain_energy: strain_energy(&built.model, &modes),
-        patches: shapes::outlines(&built.patches),
+        mode_shapes: shapes::mode_shapes(&model.built.model, &modes, SHAPES_SHOWN),
+        strain_energy: strain_energy(&model.built.model, &modes),
+        patches: shapes::outlines(&model.built.patches),
         runs,
+    })
+}
+
+/// The rig's model of a scenario with the study's names checked against it, the resolved
+/// settings, and the reduced plant on the rig (laser feedback).
+pub(crate) struct Setup {
+    pub model: RigModel,
+    pub notes: Vec<String>,
+    pub settings: Settings,
+    pub rig: Rig<StateSpacePlant>,
+}
+
+/// Builds the [`Setup`] of `scenario`: one model build (the rig's model: the scenario's
+/// structure with the amplifier bias and the rig's gravity as its loads), whose reference
+/// modes are also the scenario's (the loads act at factor 0 there).
+pub(crate) fn setup(scenario: &Scenario, config: &JobConfig) -> Result<Setup, JobError> {
+    let study = &scenario.study;
+    let (model, notes) = plants::rig_model(
+        scenario,
+        study.rig.amplifier.bias_v,
+        study.rig.exciter_amplifier.bias_v,
+        study.plant.modes,
+        study.plant.static_correction,
+        study.plant.substep_s.unwrap_or(study.rig.daq.sample_time_s()),
+    )?;
+    references::check_references(scenario, &model.built)?;
+    settings::check_patches(scenario, &model)?;
+    let settings = settings::resolve(scenario, config, &model)?;
+    let plant = reduced_plant(
+        &model.reduced,
+        &study.rig.laser_probe,
+        settings.rig.daq.sample_time_s(),
+        study.plant.substep_s,
+    )?;
+    let rig = Rig::new(plant, settings.rig.clone())?;
+    Ok(Setup {
+        model,
+        notes,
+        settings,
+        rig,
     })
 }
 
