@@ -296,14 +296,19 @@ impl SparseSolver {
     /// Solves `A x = b` in place (`rhs` holds b on entry, x on exit).
     #[track_caller]
     pub fn solve_in_place(&self, rhs: &mut [f64]) -> Result<()> {
+        let n = rhs.len();
+        self.solve_columns_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1))
+    }
+
+    /// Solves `A X = B` in place for several right-hand sides (columns of `rhs`).
+    #[track_caller]
+    pub fn solve_columns_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         match self.numeric.as_ref().expect("solve before factorize") {
             Numeric::Cholesky(llt) => {
-                let n = rhs.len();
-                let mut x = MatMut::from_column_major_slice_mut(rhs, n, 1);
-                llt.solve_in_place_with_conj(Conj::No, x.as_mut());
-                check_finite(self.matrix, x)
+                llt.solve_in_place_with_conj(Conj::No, rhs.as_mut());
+                check_finite(self.matrix, rhs)
             }
-            Numeric::Lu => self.lu.solve_in_place(rhs),
+            Numeric::Lu => self.lu.solve_columns_in_place(rhs),
         }
     }
 }

@@ -2,14 +2,21 @@
 //! source text exactly as stored, comments included.
 
 /// Names of the embedded scenarios, in listing order.
-const NAMES: [&str; 4] = ["single-board", "double-board", "square-cantilever", "strip"];
+const NAMES: [&str; 5] = [
+    "single-board",
+    "double-board",
+    "square-cantilever",
+    "strip",
+    "wing",
+];
 
 /// Source text of each name in [`NAMES`], same order.
-const SOURCES: [&str; 4] = [
+const SOURCES: [&str; 5] = [
     include_str!("../scenarios/single-board.toml"),
     include_str!("../scenarios/double-board.toml"),
     include_str!("../scenarios/square-cantilever.toml"),
     include_str!("../scenarios/strip.toml"),
+    include_str!("../scenarios/wing.toml"),
 ];
 
 /// Names of the embedded scenarios, in listing order.

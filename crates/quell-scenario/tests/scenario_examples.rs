@@ -251,10 +251,16 @@ fn a_changed_value_survives_the_round_trip() {
 }
 
 #[test]
-fn embedded_lists_the_four_scenarios() {
+fn embedded_lists_the_five_scenarios() {
     assert_eq!(
         embedded::names(),
-        ["single-board", "double-board", "square-cantilever", "strip"]
+        [
+            "single-board",
+            "double-board",
+            "square-cantilever",
+            "strip",
+            "wing"
+        ]
     );
     assert!(embedded::get("nope").is_none());
 }

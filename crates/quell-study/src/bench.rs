@@ -1,8 +1,11 @@
-//! The in-process timings `quell bench` prints, on the embedded single board: element kernels,
+//! The in-process timings `quell bench` prints: on the embedded single board element kernels,
 //! global assembly, modal analysis of the board and of a 32 × 24 mesh of it, the full nonlinear
-//! model stepped in real time, and the reduced model. Each figure is the median (or the best,
-//! where noted) of repeated runs, wall clock; returns plain data, prints nothing. The criterion
-//! benches in `crates/*/benches` measure the same kernels with statistics.
+//! model stepped in real time, and the reduced model; then issue 12's rows: the 16 × 8 panel's
+//! release, the embedded four-panel wing stepped from a first-mode velocity and its modal
+//! analysis (10 and 50 modes), and (`large`) an eight-panel wing of 24 × 18 per panel. Each
+//! figure is the median (or the best, where noted) of repeated runs, wall clock, with the
+//! smallest and largest run where the rows say so; returns plain data, prints nothing. The
+//! criterion benches in `crates/*/benches` measure the same kernels with statistics.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -33,6 +36,37 @@ pub struct Timing {
     pub unit: &'static str,
     /// What was timed.
     pub what: &'static str,
+    /// Smallest and largest figure of the runs, and how many runs (rows with a spread).
+    pub spread: Option<Spread>,
+}
+
+/// The range of a figure over repeated runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// Smallest figure, in the row's unit.
+    pub min: f64,
+    /// Largest figure, in the row's unit.
+    pub max: f64,
+    /// Runs.
+    pub runs: usize,
+}
+
+/// Which rows to take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BenchOptions {
+    /// Runs of each of issue 12's rows (≥ 1; the spread is over these).
+    pub runs: usize,
+    /// Also the eight-panel wing (24 × 18 per panel, ≈ 48 000 coordinates).
+    pub large: bool,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self {
+            runs: 5,
+            large: false,
+        }
+    }
 }
 
 /// Why a timing could not be taken.
@@ -198,7 +232,7 @@ fn element_seconds(board: &Model) -> (f64, f64) {
 }
 
 /// Takes every timing of `quell bench`, in its printing order.
-pub fn run_benchmarks() -> Result<Vec<Timing>, BenchError> {
+pub fn run_benchmarks(options: &BenchOptions) -> Result<Vec<Timing>, BenchError> {
     let board = single_board([8, 6])?;
     let (force_s, tangent_s) = element_seconds(&board);
     let q = deformed(&board);
@@ -224,8 +258,9 @@ pub fn run_benchmarks() -> Result<Vec<Timing>, BenchError> {
         value,
         unit,
         what,
+        spread: None,
     };
-    Ok(vec![
+    let mut rows = vec![
         timing(
             "element_force_ns",
             force_s * 1e9,
@@ -280,5 +315,259 @@ pub fn run_benchmarks() -> Result<Vec<Timing>, BenchError> {
             "x",
             "simulated s per wall s, 10 modes, 1 kHz",
         ),
-    ])
+    ];
+    rows.extend(wing_rows(options)?);
+    Ok(rows)
+}
+
+/// Issue 12's 16 × 8 panel: 660 × 480 × 1 mm, clamped along the 480 mm edge, released from
+/// the static deflection under 0.01 N at the tip centre (0.36 mm, the linear range).
+const PANEL_16X8: &str = r#"
+schema_version = 1
+name = "panel-16x8"
+[[materials]]
+name = "canvas"
+youngs_modulus_pa = 64.64e9
+poisson_ratio = 0.3
+density_kg_m3 = 1865.0
+[[panels]]
+name = "board"
+length_m = 0.66
+width_m = 0.48
+thickness_m = 0.001
+material = "canvas"
+elements = [16, 8]
+[[supports]]
+panel = "board"
+edge = "x-min"
+kind = "clamped"
+[[probes]]
+name = "tip"
+panel = "board"
+at_m = [0.66, 0.24]
+[[loads]]
+kind = "point-force"
+panel = "board"
+at_m = [0.66, 0.24]
+force_n = [0.0, 0.0, -0.01]
+"#;
+
+/// The embedded wing with `panels` boards of `elements` each: boards beyond the fourth and
+/// their hinges continue the pattern of the last seam.
+fn wing_scenario(panels: usize, elements: [usize; 2]) -> Result<Scenario, ScenarioError> {
+    let mut wing = Scenario::from_toml_str(embedded::get("wing").unwrap_or_default(), "wing")?;
+    let last_panel = wing.panels.last().cloned();
+    let last_seam: Vec<_> = wing.joints.iter().rev().take(2).rev().cloned().collect();
+    let length = last_panel.as_ref().map_or(0.66, |p| p.length_m);
+    for k in wing.panels.len()..panels {
+        let Some(mut board) = last_panel.clone() else {
+            break;
+        };
+        board.name = format!("board-{}", k + 1);
+        board.origin_m[0] = length * k as f64;
+        for (j, hinge) in last_seam.iter().enumerate() {
+            let mut hinge = hinge.clone();
+            hinge.name = format!("hinge-{k}{}", ['a', 'b'][j % 2]);
+            hinge.points[0].panel = format!("board-{k}");
+            hinge.points[1].panel = board.name.clone();
+            wing.joints.push(hinge);
+        }
+        wing.panels.push(board);
+    }
+    for panel in &mut wing.panels {
+        panel.elements = elements;
+    }
+    if let Some(tip) = wing.probes.iter_mut().find(|p| p.name == "tip") {
+        tip.panel = format!("board-{panels}");
+    }
+    Ok(wing)
+}
+
+/// Per-step figures of repeated runs of one stepping loop.
+struct SteppingRuns {
+    /// Wall time per step after the first of each run [s].
+    step_s: Vec<f64>,
+    /// Newton iterations per step (of the last run).
+    iterations_per_step: f64,
+    /// Factorizations of the iteration matrix per run (of the last run).
+    factorizations: usize,
+}
+
+/// Steps a simulation of `settings` `runs` times (the first step, with the first
+/// factorization, and the set-up excluded from the timing).
+fn stepping_runs(
+    built: &crate::build::BuiltModel,
+    settings: &SimulationSettings,
+    runs: usize,
+) -> Result<SteppingRuns, BenchError> {
+    let mut out = SteppingRuns {
+        step_s: Vec::with_capacity(runs),
+        iterations_per_step: 0.0,
+        factorizations: 0,
+    };
+    for _ in 0..runs.max(1) {
+        let mut sim = Simulation::new(&built.model, &built.patches, settings)?;
+        let first = sim.step()?;
+        let (mut iterations, mut factorizations) = (first.newton_iterations, first.factorizations);
+        let start = Instant::now();
+        for _ in 1..sim.step_count() {
+            let report = sim.step()?;
+            iterations += report.newton_iterations;
+            factorizations += report.factorizations;
+        }
+        out.step_s
+            .push(start.elapsed().as_secs_f64() / (sim.step_count() - 1).max(1) as f64);
+        out.iterations_per_step = iterations as f64 / sim.step_count() as f64;
+        out.factorizations = factorizations;
+    }
+    Ok(out)
+}
+
+/// Median and spread of `values` scaled by `scale`.
+fn summarize(values: &[f64], scale: f64) -> (f64, Spread) {
+    let mut v: Vec<f64> = values.iter().map(|x| x * scale).collect();
+    v.sort_by(f64::total_cmp);
+    let spread = Spread {
+        min: v[0],
+        max: v[v.len() - 1],
+        runs: v.len(),
+    };
+    (v[v.len() / 2], spread)
+}
+
+/// Wall time of each of `runs` runs of `f` [s].
+fn each_run(runs: usize, mut f: impl FnMut() -> Result<(), BenchError>) -> Result<Vec<f64>, BenchError> {
+    (0..runs.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            f().map(|()| start.elapsed().as_secs_f64())
+        })
+        .collect()
+}
+
+/// Issue 12's rows: the 16 × 8 release, the wing stepped and its modes, the eight-panel wing.
+fn wing_rows(options: &BenchOptions) -> Result<Vec<Timing>, BenchError> {
+    let runs = options.runs.max(1);
+    let row = |key, (value, spread): (f64, Spread), unit, what| Timing {
+        key,
+        value,
+        unit,
+        what,
+        spread: Some(spread),
+    };
+    let mut rows = Vec::new();
+    let panel = build_model(&Scenario::from_toml_str(PANEL_16X8, "panel-16x8")?)?;
+    let release = SimulationSettings {
+        duration_s: 4.0,
+        dt_s: 1e-3,
+        rho_inf: 0.9,
+        substeps: 1,
+        initial: crate::simulate::InitialCondition::Release { load_steps: 1 },
+    };
+    let panel_runs = stepping_runs(&panel, &release, runs)?;
+    rows.push(row(
+        "panel_16x8_release_ms_per_step",
+        summarize(&panel_runs.step_s, 1e3),
+        "ms",
+        "16 × 8 panel (1 728 coordinates), release, h = 1 ms, 4 s, after the first step",
+    ));
+    rows.push(Timing {
+        key: "panel_16x8_release_iterations_per_step",
+        value: panel_runs.iterations_per_step,
+        unit: "",
+        what: "its Newton iterations per step",
+        spread: None,
+    });
+    rows.push(Timing {
+        key: "panel_16x8_release_factorizations",
+        value: panel_runs.factorizations as f64,
+        unit: "",
+        what: "its factorizations of the iteration matrix in 4 000 steps",
+        spread: None,
+    });
+    let wing = build_model(&wing_scenario(4, [16, 12])?)?;
+    rows.extend(wing_model_rows(&wing, runs, WingKeys::FOUR)?);
+    if options.large {
+        let large = build_model(&wing_scenario(8, [24, 18])?)?;
+        rows.extend(wing_model_rows(&large, runs, WingKeys::EIGHT)?);
+    }
+    Ok(rows)
+}
+
+/// The keys and descriptions of one wing's rows.
+struct WingKeys {
+    realtime: &'static str,
+    realtime_what: &'static str,
+    iterations: &'static str,
+    modal: [(&'static str, &'static str); 2],
+    modal_counts: [usize; 2],
+    duration_s: f64,
+}
+
+impl WingKeys {
+    const FOUR: Self = Self {
+        realtime: "wing_realtime_factor",
+        realtime_what: "4 panels 16 × 12, first-mode velocity 0.01 m/s, h = 1 ms, 1 s, after the first step",
+        iterations: "wing_iterations_per_step",
+        modal: [
+            (
+                "wing_modal_10_s",
+                "`quell modal wing --modes 10` (10 452 coordinates)",
+            ),
+            ("wing_modal_50_s", "`quell modal wing --modes 50`"),
+        ],
+        modal_counts: [10, 50],
+        duration_s: 1.0,
+    };
+    const EIGHT: Self = Self {
+        realtime: "wing8_realtime_factor",
+        realtime_what: "8 panels 24 × 18, first-mode velocity 0.01 m/s, h = 1 ms, 0.1 s, after the first step",
+        iterations: "wing8_iterations_per_step",
+        modal: [
+            ("wing8_modal_10_s", "8 panels 24 × 18, 10 modes"),
+            ("wing8_modal_20_s", "8 panels 24 × 18, 20 modes"),
+        ],
+        modal_counts: [10, 20],
+        duration_s: 0.1,
+    };
+}
+
+fn wing_model_rows(
+    wing: &crate::build::BuiltModel,
+    runs: usize,
+    keys: WingKeys,
+) -> Result<Vec<Timing>, BenchError> {
+    let row = |key, (value, spread): (f64, Spread), unit, what| Timing {
+        key,
+        value,
+        unit,
+        what,
+        spread: Some(spread),
+    };
+    let mut rows = Vec::new();
+    let q0 = wing.model.reference_coordinates();
+    for ((key, what), count) in keys.modal.into_iter().zip(keys.modal_counts) {
+        let times = each_run(runs, || {
+            black_box(solve_modes(&wing.model, &q0, count, 0.0)?);
+            Ok(())
+        })?;
+        rows.push(row(key, summarize(&times, 1.0), "s", what));
+    }
+    let settings = SimulationSettings::mode_free_vibration(keys.duration_s, 1, 0.01);
+    let stepping = stepping_runs(wing, &settings, runs)?;
+    let factors: Vec<f64> = stepping.step_s.iter().map(|s| 1e-3 / s).collect();
+    rows.push(row(
+        keys.realtime,
+        summarize(&factors, 1.0),
+        "x",
+        keys.realtime_what,
+    ));
+    rows.push(Timing {
+        key: keys.iterations,
+        value: stepping.iterations_per_step,
+        unit: "",
+        what: "its Newton iterations per step",
+        spread: None,
+    });
+    Ok(rows)
 }

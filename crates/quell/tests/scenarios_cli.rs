@@ -6,7 +6,13 @@ use std::process::{Command, Output};
 
 use quell_scenario::{Scenario, embedded};
 
-const NAMES: [&str; 4] = ["single-board", "double-board", "square-cantilever", "strip"];
+const NAMES: [&str; 5] = [
+    "single-board",
+    "double-board",
+    "square-cantilever",
+    "strip",
+    "wing",
+];
 
 fn quell(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quell"))

@@ -8,8 +8,8 @@
 //! Z and the LU of S are rebuilt with every factorization of A (k extra solves); each solve
 //! then costs 2k(n + m) more multiply-adds and no allocation.
 
+use super::saddle::SaddlePointSolver;
 use crate::error::Result;
-use crate::linsolve::SparseSolver;
 use crate::system::LowRankDamping;
 
 /// Z, S's LU and the vectors of the current factorization.
@@ -31,7 +31,7 @@ impl LowRankCorrection {
     /// unknowns, with damping weight `weight` = γ'/β'.
     pub(super) fn rebuild(
         &mut self,
-        solver: &SparseSolver,
+        solver: &SaddlePointSolver,
         damping: LowRankDamping<'_>,
         weight: f64,
         size: usize,
@@ -88,7 +88,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// LU with partial pivoting of the row-major k × k `a` in place; returns the pivot rows.
-fn lu_in_place(a: &mut [f64], k: usize) -> Vec<usize> {
+pub(super) fn lu_in_place(a: &mut [f64], k: usize) -> Vec<usize> {
     let mut pivots = vec![0; k];
     for c in 0..k {
         let p = (c..k)
@@ -113,7 +113,7 @@ fn lu_in_place(a: &mut [f64], k: usize) -> Vec<usize> {
 }
 
 /// Solves LU x = P b in place.
-fn lu_solve(lu: &[f64], pivots: &[usize], k: usize, b: &mut [f64]) {
+pub(super) fn lu_solve(lu: &[f64], pivots: &[usize], k: usize, b: &mut [f64]) {
     for (c, &p) in pivots.iter().enumerate() {
         b.swap(c, p);
     }

@@ -38,6 +38,7 @@
 
 mod low_rank;
 mod params;
+mod saddle;
 mod solve;
 mod state;
 

@@ -4,10 +4,11 @@
 
 use super::low_rank::LowRankCorrection;
 use super::params::AlphaParameters;
+use super::saddle::SaddlePointSolver;
 use super::state::{DynamicState, check};
 use super::{JacobianUpdate, StepNewtonConfig};
 use crate::error::{DynamicsError, Result};
-use crate::linsolve::{SparseLu, SparseSolver};
+use crate::linsolve::SparseLu;
 use crate::sparse::SparseMatrix;
 use crate::sparse::{add_scaled, mul_add, mul_transpose_add, norm2, saddle_point, same_pattern};
 use crate::system::{MatrixWeights, MechanicalSystem};
@@ -27,7 +28,7 @@ pub(super) struct SubstepReport {
 #[derive(Debug)]
 pub(super) struct StepSolver {
     config: StepNewtonConfig,
-    solver: SparseSolver,
+    solver: SaddlePointSolver,
     /// Step size the current numeric factorization was built for.
     factor_h: Option<f64>,
     /// η = θ/(1 − θ) of the last contraction measured (or carried) with the current matrix.
@@ -45,7 +46,7 @@ impl StepSolver {
         Self {
             config,
             carry_limit: carry_limit(rho_inf),
-            solver: SparseSolver::new("generalized-α iteration matrix"),
+            solver: SaddlePointSolver::new(),
             factor_h: None,
             carried_eta: None,
             projection: velocity_projection.then(VelocityProjection::default),
@@ -142,8 +143,8 @@ impl StepSolver {
                 self.carried_eta = None;
             }
             if stale || refactor || policy == JacobianUpdate::EveryIteration {
-                let matrix = iteration_matrix(system, &x, t, bp, gp, phi_q);
-                self.solver.factorize(&matrix)?;
+                let matrix = iteration_block(system, &x, t, bp, gp, phi_q);
+                self.solver.factorize(&matrix, phi_q)?;
                 match system.low_rank_damping() {
                     Some(d) => self.low_rank.rebuild(&self.solver, d, gp / bp, n + m)?,
                     None => self.low_rank.clear(),
@@ -271,8 +272,9 @@ impl VelocityProjection {
     }
 }
 
-/// The scaled saddle-point iteration matrix of the module docs.
-fn iteration_matrix<S: MechanicalSystem + ?Sized>(
+/// The mass/tangent block A of the scaled saddle-point iteration matrix `[A Φ_qᵀ; Φ_q 0]` of
+/// the module docs.
+fn iteration_block<S: MechanicalSystem + ?Sized>(
     system: &S,
     x: &Predictor,
     t: f64,
@@ -285,12 +287,14 @@ fn iteration_matrix<S: MechanicalSystem + ?Sized>(
         damping: gp / bp,
         mass: 1.0,
     };
-    let mut a = system.iteration_matrix(&x.q, &x.v, t, weights);
-    let Some(g) = phi_q else { return a };
-    if let Some(h) = system.constraint_force_jacobian(&x.q, &x.lambda) {
-        a = add_scaled(&a, &h, 1.0 / bp);
+    let a = system.iteration_matrix(&x.q, &x.v, t, weights);
+    if phi_q.is_none() {
+        return a;
     }
-    saddle_point(&a, g)
+    match system.constraint_force_jacobian(&x.q, &x.lambda) {
+        Some(h) => add_scaled(&a, &h, 1.0 / bp),
+        None => a,
+    }
 }
 
 /// The index i of the largest |x_i · iw_i| (0 if empty).
