@@ -478,3 +478,25 @@ fn zero_load_steps_are_rejected() {
         *p == Problem::Zero
     });
 }
+
+#[test]
+fn the_tuned_pids_rolloff_needs_a_positive_corner_and_damping_and_round_trips() {
+    // `[tuning.rolloff]` (issue 13): frequency_hz is required and positive, damping_ratio
+    // positive (default 1/√2); the table survives the scenario's own serialisation.
+    let missing = format!("{BASE}\n[tuning.rolloff]\ndamping_ratio = 0.7\n");
+    let message = error(&missing).to_string();
+    assert!(message.contains("tuning.rolloff.frequency_hz"), "{message}");
+    let negative = format!("{BASE}\n[tuning.rolloff]\nfrequency_hz = -5.0\n");
+    let message = error(&negative).to_string();
+    assert!(message.contains("tuning.rolloff.frequency_hz = -5"), "{message}");
+    let zero_damping = format!("{BASE}\n[tuning.rolloff]\nfrequency_hz = 5.0\ndamping_ratio = 0.0\n");
+    let message = error(&zero_damping).to_string();
+    assert!(message.contains("tuning.rolloff.damping_ratio"), "{message}");
+    let good = format!("{BASE}\n[tuning.rolloff]\nfrequency_hz = 5.88\n");
+    let scenario = quell_scenario::Scenario::from_toml_str(&good, "scenario.toml").unwrap();
+    let r = scenario.study.tuning.rolloff.expect("a roll-off");
+    assert_eq!(r.frequency_hz, 5.88);
+    assert_eq!(r.damping_ratio, std::f64::consts::FRAC_1_SQRT_2);
+    let again = quell_scenario::Scenario::from_toml_str(&scenario.to_toml_string(), "again").unwrap();
+    assert_eq!(again.study.tuning.rolloff, scenario.study.tuning.rolloff);
+}
