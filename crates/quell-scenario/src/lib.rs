@@ -256,7 +256,7 @@
 //! |---|---|---|---|
 //! | `min_gain_margin_db` | float, dB | 6 | ≥ 0 |
 //! | `min_phase_margin_deg` | float, deg | 30 | ≥ 0 |
-//! | `damping_loss_tolerance` | float, - | 1 | in [0, 1]: the largest loss of any mode's damping ratio relative to open loop that is not penalised (1: only instability) |
+//! | `damping_loss_tolerance` | float, - | 0.05 | in [0, 1]: the largest loss of any mode's damping ratio relative to open loop that is not penalised (1: only instability) |
 //! | `penalty` | float, objective units per unit of violation | 1000 | ≥ 0 (0: no guard) |
 //!
 //! ### `[[tests]]` (absent: one of each kind with its defaults)
