@@ -64,6 +64,13 @@ def test_python_control_loop_equals_the_studys_record(study):
     kp, ki, kd, n = pid["kp"], pid["ki"], pid["kd"], pid["filter_n_rad_s"]
     s = control.tf("s")
     c = control.sample_system(kp + ki / s + kd * n * s / (s + n), t_s, method="tustin")
+    rolloff = pid.get("rolloff")
+    if rolloff is not None:
+        # The roll-off R(s) = ω_r²/(s² + 2ζ_r ω_r s + ω_r²) on the error ahead of the PID,
+        # discretised by Tustin prewarped at ω_r (quell_control::controller::Rolloff).
+        w_r, z_r = 2.0 * np.pi * rolloff["frequency_hz"], rolloff["damping_ratio"]
+        r = control.tf([w_r**2], [1.0, 2.0 * z_r * w_r, w_r**2])
+        c = c * control.sample_system(r, t_s, method="tustin", prewarp_frequency=w_r)
     c = control.tf(c, inputs="e_mm", outputs="command_v", name="pid")
     delay = control.tf([1.0], [1.0, 0.0], t_s, inputs="applied_v", outputs="delayed_v",
                        name="daq")
