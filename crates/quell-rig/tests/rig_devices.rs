@@ -52,6 +52,13 @@ fn one_mode_rig(noise_rms_m: f64) -> Rig<StateSpacePlant> {
     common::modal_rig(vec![common::board_mode()], noise_rms_m)
 }
 
+/// The divider chain at `f_hz` written out by hand (not the code under test): τ = (1 MΩ + 1 MΩ)
+/// × 4.7 nF, V_m/V_oc = ½·jωτ/(1 + jωτ): (gain, lead [rad]).
+fn chain_by_hand(f_hz: f64) -> (f64, f64) {
+    let wt = 2.0 * PI * f_hz * 2e6 * 4.7e-9;
+    (0.5 * wt / (1.0 + wt * wt).sqrt(), (1.0 / wt).atan())
+}
+
 fn one_mode_rig_with_sensor_gain(sensor_gain_v: f64) -> Rig<StateSpacePlant> {
     let mode = ModeSpec {
         sensor_gain_v: vec![sensor_gain_v],
@@ -233,7 +240,7 @@ fn the_sensor_calibration_gives_laser_millimetres_per_volt() {
         sensor_v_per_m: 200.0,
     };
     let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
-    let (g, lead) = MfcSensorConfig::default().response(2.36);
+    let (g, lead) = chain_by_hand(2.36);
     let expected = 1000.0 / (200.0 * g);
     eprintln!(
         "calibration: {} mm/V, measured {} (closed form {expected}), lead {}° ({}°)",
@@ -258,7 +265,7 @@ fn a_sensor_that_reads_inverted_gets_a_negative_scale_whatever_its_phase() {
         sensor_v_per_m: -200.0,
     };
     let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
-    let (g, lead) = MfcSensorConfig::default().response(2.36);
+    let (g, lead) = chain_by_hand(2.36);
     let expected = -1000.0 / (200.0 * g);
     assert!((cal.mm_per_v / expected - 1.0).abs() < 1e-12);
     assert!((cal.measured_mm_per_v / expected - 1.0).abs() < 1e-3);
