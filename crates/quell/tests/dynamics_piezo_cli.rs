@@ -177,7 +177,7 @@ fn divergence_is_a_numerical_failure_naming_the_time() {
 fn divergence_names_the_time_and_the_coordinate() {
     let path = single_board_with(
         "[[loads]]\nkind = \"point-force\"\npanel = \"board\"\nat_m = [0.66, 0.24]\nforce_n = [0.0, 0.0, -2000.0]\n",
-        "diverge.toml",
+        "diverge-2kn.toml",
     );
     assert_exit(
         &[
