@@ -2,7 +2,7 @@
 //! closed loop of H_D at 1 kHz, and the phase-margin tuner on H_D.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quell_control::controller::{Controller, Pid, PidConfig};
+use quell_control::controller::{Controller, Pid, PidConfig, PidGains};
 use quell_control::lti::TransferFunction;
 use quell_control::sim::{SampledPlant, simulate_loop};
 use quell_control::tune::{PidTuneConfig, tune_pid};
@@ -13,7 +13,7 @@ fn h_d() -> TransferFunction {
 }
 
 fn benches(c: &mut Criterion) {
-    let config = PidConfig::new(0.424, 0.724, 0.512, 1e-3);
+    let config = PidConfig::new(PidGains::new(0.424, 0.724, 0.512), 1e-3);
     let mut pid = Pid::new(&config).expect("valid PID");
     c.bench_function("pid_update", |b| {
         b.iter(|| black_box(pid.update(black_box(1.0), black_box(0.3))))

@@ -5,7 +5,7 @@
 
 use nalgebra::DMatrix;
 use quell_control::analysis::{SampledPlant, analyze_loop, margins};
-use quell_control::controller::{Derivative, IntegrationMethod, PidConfig};
+use quell_control::controller::{Derivative, IntegrationMethod, PidConfig, PidGains};
 use quell_control::lti::{Discretization, StateSpace, TransferFunction};
 use quell_control::poly::{self, C64};
 
@@ -106,7 +106,7 @@ fn velocity_feedback_adds_and_spills_damping_as_the_modal_perturbation_predicts(
     let (b, c) = ([1.0, 1.0], [1.0, -1.0]);
     let g = 0.04 * w[0];
     let t = 1e-4;
-    let mut pid = PidConfig::new(0.0, 0.0, g, t);
+    let mut pid = PidConfig::new(PidGains::new(0.0, 0.0, g), t);
     pid.derivative = Derivative::Filtered {
         n_rad_s: 5000.0,
         method: IntegrationMethod::BackwardEuler,
@@ -185,7 +185,7 @@ fn a_sampled_plant_gives_the_poles_and_margins_of_the_full_analysis() {
     // poles and margins equal analyze_loop's (the reference, tested above against closed forms).
     let t = 1e-3;
     let plant = two_modes([14.8, 91.6], [0.023, 0.01], [3e-3, -2e-3], [1.0, 0.3]);
-    let mut pid = PidConfig::new(0.8, 0.5, 0.06, t);
+    let mut pid = PidConfig::new(PidGains::new(0.8, 0.5, 0.06), t);
     pid.derivative = Derivative::Filtered {
         n_rad_s: 150.0,
         method: IntegrationMethod::Trapezoidal,

@@ -4,7 +4,7 @@
 use quell_control::ControlError;
 use quell_control::analysis::step_info;
 use quell_control::controller::{
-    AntiWindup, Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, Saturation,
+    AntiWindup, Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, PidGains, Saturation,
 };
 use quell_control::lti::TransferFunction;
 use quell_control::sim::{SampledPlant, simulate_loop};
@@ -22,7 +22,7 @@ fn h_d() -> TransferFunction {
 
 /// The paper's GA-tuned gains (K_p, K_i, K_d) = (0.424, 0.724, 0.512) with ideal derivative.
 fn paper_pid(t: f64, integrator: IntegrationMethod) -> PidConfig {
-    let mut c = PidConfig::new(0.424, 0.724, 0.512, t);
+    let mut c = PidConfig::new(PidGains::new(0.424, 0.724, 0.512), t);
     c.derivative = Derivative::Ideal;
     c.integrator = integrator;
     c
@@ -96,7 +96,7 @@ fn recursion_matches_simulink_discrete_transfer_function() {
         .collect();
     for int_method in METHODS {
         for filt_method in METHODS {
-            let mut cfg = PidConfig::new(2.962, 0.869, 1.064, t);
+            let mut cfg = PidConfig::new(PidGains::new(2.962, 0.869, 1.064), t);
             cfg.integrator = int_method;
             cfg.derivative = Derivative::Filtered {
                 n_rad_s: 50.0,
@@ -119,7 +119,7 @@ fn recursion_matches_simulink_discrete_transfer_function() {
 fn ideal_derivative_is_a_backward_difference() {
     // D·(e_k − e_{k−1})/T on a ramp e_k = k·T gives D from the second sample on (P = I = 0).
     let t = 0.002;
-    let mut cfg = PidConfig::new(0.0, 0.0, 0.75, t);
+    let mut cfg = PidConfig::new(PidGains::new(0.0, 0.0, 0.75), t);
     cfg.derivative = Derivative::Ideal;
     let mut pid = Pid::new(&cfg).unwrap();
     pid.update(0.0, 0.0);
@@ -136,7 +136,7 @@ fn windup_case(anti_windup: AntiWindup) -> (f64, f64) {
         .unwrap()
         .to_ss()
         .unwrap();
-    let mut cfg = PidConfig::new(1.0, 5.0, 0.0, t);
+    let mut cfg = PidConfig::new(PidGains::new(1.0, 5.0, 0.0), t);
     cfg.limits = OutputLimits::symmetric(1.2).unwrap();
     cfg.anti_windup = anti_windup;
     let mut sampled = SampledPlant::new(&plant, t).unwrap();
@@ -170,7 +170,7 @@ fn clamping_recovers_at_least_twice_as_fast() {
 
 #[test]
 fn saturation_state_is_reported() {
-    let mut cfg = PidConfig::new(10.0, 0.0, 0.0, 0.01);
+    let mut cfg = PidConfig::new(PidGains::new(10.0, 0.0, 0.0), 0.01);
     cfg.limits = OutputLimits::new(-1.0, 2.0).unwrap();
     let mut pid = Pid::new(&cfg).unwrap();
     assert_eq!(pid.update(1.0, 0.0), 2.0);
@@ -186,7 +186,7 @@ fn saturation_state_is_reported() {
 #[test]
 fn rate_limit_bounds_every_output_step() {
     // 100 V/s at T = 1 ms: |u_k − u_{k−1}| ≤ 0.1 V, so a step demand of 10 V takes 100 samples.
-    let mut cfg = PidConfig::new(10.0, 0.0, 0.0, 1e-3);
+    let mut cfg = PidConfig::new(PidGains::new(10.0, 0.0, 0.0), 1e-3);
     cfg.rate_limit_per_s = Some(100.0);
     let mut pid = Pid::new(&cfg).unwrap();
     let mut last = 0.0;
@@ -205,17 +205,21 @@ fn rate_limit_bounds_every_output_step() {
 fn default_back_calculation_gain_follows_astrom_hagglund() {
     // T_t = √(T_i·T_d) = √((P/I)(D/P)) = √(D/I) ⇒ K_b = √(I/D); without D, T_t = T_i ⇒ K_b = I/P.
     assert!(
-        (PidConfig::new(0.424, 0.724, 0.512, 1e-3).back_calculation_gain_per_s() - (0.724f64 / 0.512).sqrt())
-            .abs()
+        (PidConfig::new(PidGains::new(0.424, 0.724, 0.512), 1e-3).back_calculation_gain_per_s()
+            - (0.724f64 / 0.512).sqrt())
+        .abs()
             < 1e-15
     );
-    assert!((PidConfig::new(2.0, 3.0, 0.0, 1e-3).back_calculation_gain_per_s() - 1.5).abs() < 1e-15);
+    assert!(
+        (PidConfig::new(PidGains::new(2.0, 3.0, 0.0), 1e-3).back_calculation_gain_per_s() - 1.5).abs()
+            < 1e-15
+    );
 }
 
 #[test]
 fn unstable_forward_euler_filter_is_rejected() {
     // Forward Euler puts the filter pole at 1 − N·T: N·T ≥ 2 is outside the unit circle.
-    let mut cfg = PidConfig::new(1.0, 1.0, 1.0, 0.01);
+    let mut cfg = PidConfig::new(PidGains::new(1.0, 1.0, 1.0), 0.01);
     cfg.derivative = Derivative::Filtered {
         n_rad_s: 250.0,
         method: IntegrationMethod::ForwardEuler,

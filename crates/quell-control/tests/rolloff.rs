@@ -4,7 +4,9 @@
 //! against C(z)·R(z) run through its state-space realisation, and the validation.
 
 use quell_control::ControlError;
-use quell_control::controller::{Controller, Derivative, IntegrationMethod, Pid, PidConfig, Rolloff};
+use quell_control::controller::{
+    Controller, Derivative, IntegrationMethod, Pid, PidConfig, PidGains, Rolloff,
+};
 use quell_control::poly::C64;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 
@@ -60,7 +62,7 @@ fn the_recursion_with_the_roll_off_equals_the_series_transfer_function() {
     let input: Vec<f64> = (0..3000)
         .map(|k| (0.037 * k as f64).sin() + 0.5 * (0.005 * k as f64).cos())
         .collect();
-    let mut cfg = PidConfig::new(0.01, 0.05, 0.05, T);
+    let mut cfg = PidConfig::new(PidGains::new(0.01, 0.05, 0.05), T);
     cfg.integrator = IntegrationMethod::Trapezoidal;
     cfg.derivative = Derivative::Filtered {
         n_rad_s: 300.0,
@@ -101,7 +103,7 @@ fn a_corner_at_or_above_nyquist_or_a_non_positive_damping_is_rejected() {
         (10.0, -0.5),
         (0.0, 0.7),
     ] {
-        let mut cfg = PidConfig::new(0.01, 0.0, 0.05, T);
+        let mut cfg = PidConfig::new(PidGains::new(0.01, 0.0, 0.05), T);
         cfg.rolloff = Some(Rolloff {
             frequency_rad_s: w,
             damping_ratio: z,

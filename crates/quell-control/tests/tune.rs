@@ -31,7 +31,7 @@ fn config(pm: f64) -> PidTuneConfig {
 fn assert_meets_target(plant: &TransferFunction, t: &PidTuning, target: f64) {
     let w = t.crossover_rad_s;
     let j = quell_control::poly::C64::new(0.0, w);
-    let c = t.kp + t.ki / j + t.kd * t.n_rad_s * j / (j + t.n_rad_s);
+    let c = t.gains.kp + t.gains.ki / j + t.gains.kd * t.n_rad_s * j / (j + t.n_rad_s);
     let l = c * plant.freq_response(w);
     assert!((l.norm() - 1.0).abs() < 1e-9, "|L(jω_c)| = {}", l.norm());
     assert!(
@@ -78,8 +78,8 @@ fn tuned_rules_hold() {
     // N = 10·ω_c, integral corner I/P = ω_c/10, real controller zeros P² ≥ 4ID.
     let t = tune_pid(&h_d(), &PidTuneConfig::default()).unwrap();
     assert!((t.n_rad_s - 10.0 * t.crossover_rad_s).abs() < 1e-9 * t.n_rad_s);
-    assert!((t.ki / t.kp - t.crossover_rad_s / 10.0).abs() < 1e-9 * t.ki / t.kp);
-    assert!(t.kp * t.kp >= 4.0 * t.ki * t.kd);
+    assert!((t.gains.ki / t.gains.kp - t.crossover_rad_s / 10.0).abs() < 1e-9 * t.gains.ki / t.gains.kp);
+    assert!(t.gains.kp * t.gains.kp >= 4.0 * t.gains.ki * t.gains.kd);
 }
 
 #[test]
@@ -101,7 +101,7 @@ fn first_order_plant_gets_a_pi() {
     // 1/(s + 1) has at most 90° lag, so C must add lag: the derivative would be negative.
     let plant = tf(&[1.0], &[1.0, 1.0]);
     let t = tune_pid(&plant, &PidTuneConfig::default()).unwrap();
-    assert_eq!((t.structure, t.kd), (PidStructure::Pi, 0.0));
+    assert_eq!((t.structure, t.gains.kd), (PidStructure::Pi, 0.0));
     assert_meets_target(&plant, &t, 60.0);
 }
 

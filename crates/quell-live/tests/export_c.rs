@@ -7,11 +7,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use quell_control::controller::{
-    AntiWindup, Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig,
+    AntiWindup, Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, PidGains,
 };
 use quell_live::export::controller::DiscretePid;
 use quell_rig::protocol::{TestKind, run_test};
-use quell_rig::rig::ControllerSpec;
 
 mod common;
 
@@ -97,7 +96,7 @@ fn check(config: PidConfig, name: &str) {
 
 #[test]
 fn the_studys_pid_form_with_saturation_and_slew() {
-    let mut config = ControllerSpec::pid_config(1.5, 20.0, 0.04, 150.0, 1e-3);
+    let mut config = PidConfig::trapezoidal(PidGains::new(1.5, 20.0, 0.04), 150.0, 1e-3);
     config.limits = OutputLimits::symmetric(3.0).unwrap();
     config.anti_windup = AntiWindup::BackCalculation { gain_per_s: None };
     config.rate_limit_per_s = Some(400.0);
@@ -106,7 +105,7 @@ fn the_studys_pid_form_with_saturation_and_slew() {
 
 #[test]
 fn forward_euler_ideal_derivative_and_clamping() {
-    let mut config = PidConfig::new(0.8, 35.0, 0.01, 1e-3);
+    let mut config = PidConfig::new(PidGains::new(0.8, 35.0, 0.01), 1e-3);
     config.integrator = IntegrationMethod::ForwardEuler;
     config.derivative = Derivative::Ideal;
     config.limits = OutputLimits::new(-3.0, 3.0).unwrap();
@@ -116,7 +115,7 @@ fn forward_euler_ideal_derivative_and_clamping() {
 
 #[test]
 fn unlimited_backward_euler() {
-    let mut config = PidConfig::new(0.5, 2.0, 0.02, 1e-3);
+    let mut config = PidConfig::new(PidGains::new(0.5, 2.0, 0.02), 1e-3);
     config.integrator = IntegrationMethod::BackwardEuler;
     config.derivative = Derivative::Filtered {
         n_rad_s: 80.0,

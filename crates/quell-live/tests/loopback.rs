@@ -13,13 +13,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread;
 use std::time::Duration;
 
-use quell_control::controller::{Controller, Pid};
+use quell_control::controller::{Controller, Pid, PidConfig, PidGains};
 use quell_ident::record::{Format, parse_record};
 use quell_live::device::{DeviceConfig, DeviceReport, Faults, describe, serve};
 use quell_live::runtime::{self, Ending, Log, RuntimeConfig, RuntimeReport};
 use quell_live::safety::{SafetyConfig, Trip};
 use quell_rig::protocol::{TestKind, evaluate, run_test};
-use quell_rig::rig::ControllerSpec;
 
 mod common;
 use common::rig;
@@ -30,7 +29,7 @@ const TEST: TestKind = TestKind::Free {
 };
 
 fn pid() -> Pid {
-    let spec = ControllerSpec::pid_config(0.0, 0.0, 0.008, 100.0, 1e-3);
+    let spec = PidConfig::trapezoidal(PidGains::new(0.0, 0.0, 0.008), 100.0, 1e-3);
     Pid::new(&spec).unwrap()
 }
 

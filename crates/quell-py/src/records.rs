@@ -199,7 +199,7 @@ fn tuning_json(t: &PidTuning) -> Value {
         .collect();
     json!({
         "form": "C(s) = P + I/s + D*N*s/(s + N)",
-        "kp": t.kp, "ki": t.ki, "kd": t.kd, "n": t.n_rad_s,
+        "kp": t.gains.kp, "ki": t.gains.ki, "kd": t.gains.kd, "n": t.n_rad_s,
         "structure": match t.structure { PidStructure::Pid => "pid", PidStructure::Pi => "pi" },
         "phase_margin_deg": t.margins.phase_margin_deg(),
         "gain_margin_db": t.margins.gain_margin_db(),

@@ -3,9 +3,10 @@
 
 mod common;
 
+use quell_control::controller::PidGains;
 use quell_rig::plant::StateSpacePlant;
 use quell_rig::protocol::{TestKind, excite_free, run_test};
-use quell_rig::rig::{ControllerKind, ControllerSpec, DaqConfig, Rig, RigConfig};
+use quell_rig::rig::{ControllerKind, ControllerSpec, DaqConfig, PidSpec, Rig, RigConfig};
 
 fn plant(sample_time_s: f64) -> StateSpacePlant {
     common::modal_plant(vec![common::board_mode()], sample_time_s)
@@ -58,13 +59,11 @@ fn the_free_test_split_at_the_release_reproduces_the_whole_run() {
     // excite_free + finish must give the same record, bit for bit, as run_test (the tuner's
     // objective sees exactly the protocol's free test).
     let rig = Rig::new(plant(1e-3), RigConfig::default()).unwrap();
-    let spec = ControllerSpec::Pid {
-        kp: 0.1,
-        ki: 0.01,
-        kd: 0.03,
+    let spec = ControllerSpec::Pid(PidSpec {
+        gains: PidGains::new(0.1, 0.01, 0.03),
         filter_n_rad_s: 300.0,
         rolloff: None,
-    };
+    });
     let test = TestKind::Free {
         excite_cycles: 5,
         record_s: 6.0,
@@ -78,4 +77,35 @@ fn the_free_test_split_at_the_release_reproduces_the_whole_run() {
         .unwrap();
     assert_eq!(whole, split);
     assert_eq!(spec.kind(), ControllerKind::Pid);
+}
+
+#[test]
+fn a_pid_spec_keeps_its_flat_form_in_json() {
+    // The form summary.json and `quell control --controller` use: the kind tag beside the gains
+    // `kp`, `ki`, `kd`, the filter and the optional roll-off, all on one level.
+    let spec = ControllerSpec::Pid(PidSpec {
+        gains: PidGains::new(0.25, 0.5, 0.125),
+        filter_n_rad_s: 300.0,
+        rolloff: None,
+    });
+    let json = serde_json::to_value(spec).unwrap();
+    assert_eq!(
+        json,
+        serde_json::json!({"kind": "pid", "kp": 0.25, "ki": 0.5, "kd": 0.125, "filter_n_rad_s": 300.0})
+    );
+    let back: ControllerSpec = serde_json::from_value(json).unwrap();
+    assert_eq!(back, spec);
+    let with_rolloff: ControllerSpec = serde_json::from_str(
+        r#"{"kind": "pid", "kp": 1, "ki": 2, "kd": 3, "filter_n_rad_s": 40,
+            "rolloff": {"frequency_hz": 50, "damping_ratio": 0.7}}"#,
+    )
+    .unwrap();
+    let ControllerSpec::Pid(p) = with_rolloff else {
+        panic!("a pid spec, got {with_rolloff:?}");
+    };
+    assert_eq!((p.gains, p.filter_n_rad_s), (PidGains::new(1.0, 2.0, 3.0), 40.0));
+    assert_eq!(
+        p.rolloff.map(|r| (r.frequency_hz, r.damping_ratio)),
+        Some((50.0, 0.7))
+    );
 }

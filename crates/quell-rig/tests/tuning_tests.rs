@@ -6,6 +6,7 @@ mod common;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use quell_control::controller::{PidConfig, PidGains};
 use quell_rig::plant::{ModeSpec, StateSpacePlant};
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::Rig;
@@ -37,12 +38,12 @@ fn two_mode_rig() -> Rig<StateSpacePlant> {
 
 /// The error of a GA run with `config` on the two-mode rig.
 fn rejected(config: &GaConfig) -> quell_rig::rig::RigError {
-    let template = quell_rig::rig::ControllerSpec::pid_config(1.0, 0.1, 0.1, 100.0, T);
+    let template = PidConfig::trapezoidal(PidGains::new(1.0, 0.1, 0.1), 100.0, T);
     tune_pid_ga(
         &two_mode_rig(),
         &free(),
         &template,
-        [1.0, 0.1, 0.1],
+        PidGains::new(1.0, 0.1, 0.1),
         config,
         None,
         &|_, _, _| {},
@@ -146,7 +147,7 @@ fn the_initial_pid_is_designed_on_the_unit_gain_h_in_mm_as_the_paper() {
         "by hand: P {p}, I {i}, D {d}, N {n}; initial PID {:?}, N {}",
         init.gains, init.filter_n_rad_s
     );
-    for (got, want) in init.gains.iter().zip([p, i, d]) {
+    for (got, want) in init.gains.to_array().into_iter().zip([p, i, d]) {
         assert!(
             (got / want - 1.0).abs() < 1e-6,
             "{:?} vs {:?}",
@@ -184,8 +185,8 @@ fn the_ga_is_bitwise_identical_with_one_and_two_threads() {
         "GA 1 thread: {:?} → {}, 2 threads: {:?} → {}",
         one.gains, one.objective, two.gains, two.objective
     );
-    for i in 0..3 {
-        assert_eq!(one.gains[i].to_bits(), two.gains[i].to_bits());
+    for (a, b) in one.gains.to_array().into_iter().zip(two.gains.to_array()) {
+        assert_eq!(a.to_bits(), b.to_bits());
     }
     assert_eq!(one.objective.to_bits(), two.objective.to_bits());
     assert_eq!(one.history, two.history);

@@ -25,14 +25,7 @@ fn tuned() -> ControllerSpec {
         ..JobConfig::default()
     };
     let r = run_study(&board(), &config, &|_| {}).expect("the study runs");
-    let g = &r.controllers.tuned_pid;
-    ControllerSpec::Pid {
-        kp: g.kp,
-        ki: g.ki,
-        kd: g.kd,
-        filter_n_rad_s: g.filter_n_rad_s,
-        rolloff: g.rolloff,
-    }
+    ControllerSpec::Pid(r.controllers.tuned_pid)
 }
 
 fn with(values: &[(&str, toml::Value)]) -> Scenario {

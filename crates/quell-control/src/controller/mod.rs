@@ -11,7 +11,7 @@ mod rolloff;
 mod velocity;
 
 pub use output::{OutputLimits, OutputStage, Saturation};
-pub use pid::{AntiWindup, Derivative, IntegrationMethod, Pid, PidConfig};
+pub use pid::{AntiWindup, Derivative, IntegrationMethod, Pid, PidConfig, PidGains};
 pub use ppf::{Ppf, PpfConfig};
 pub use rolloff::Rolloff;
 pub use velocity::{VelocityFeedback, VelocityFeedbackConfig};

@@ -17,6 +17,7 @@ use super::output::{OutputLimits, OutputStage, Saturation};
 use super::{Controller, Rolloff, check_finite, check_positive};
 use crate::error::{ControlError, Result};
 use crate::lti::{Domain, TransferFunction};
+use serde::{Deserialize, Serialize};
 
 /// Discrete approximation of the integrator 1/s (Simulink's names).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,15 +74,51 @@ pub enum AntiWindup {
     Clamping,
 }
 
+/// The three gains of the parallel-form PID P + I/s + D·N·s/(s + N), the one type for PID
+/// gains from the scenario to the report. The units are those of the loop's signals per unit
+/// of the error: in the paper's loop (laser displacement in mm in, DAQ command in V out)
+/// K_p [V/mm], K_i [V/(mm·s)], K_d [V·s/mm]; for a dimensionless loop P \[1\], I [1/s], D \[s\].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PidGains {
+    /// Proportional gain K_p (paper's loop: [V/mm]).
+    pub kp: f64,
+    /// Integral gain K_i (paper's loop: [V/(mm·s)]).
+    pub ki: f64,
+    /// Derivative gain K_d (paper's loop: [V·s/mm]).
+    pub kd: f64,
+}
+
+impl PidGains {
+    /// The gains (K_p, K_i, K_d).
+    pub const fn new(kp: f64, ki: f64, kd: f64) -> Self {
+        Self { kp, ki, kd }
+    }
+
+    /// [K_p, K_i, K_d], the order of every gain triple (the GA's genes, the summary's arrays).
+    pub const fn to_array(self) -> [f64; 3] {
+        [self.kp, self.ki, self.kd]
+    }
+
+    /// The gains from [K_p, K_i, K_d].
+    pub const fn from_array([kp, ki, kd]: [f64; 3]) -> Self {
+        Self { kp, ki, kd }
+    }
+
+    /// Serializes the gains as the array [K_p, K_i, K_d] (for `#[serde(serialize_with)]`
+    /// where a format keeps the triple form).
+    pub fn serialize_array<S: serde::Serializer>(
+        gains: &Self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        gains.to_array().serialize(serializer)
+    }
+}
+
 /// Plain configuration of a [`Pid`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PidConfig {
-    /// Proportional gain P.
-    pub kp: f64,
-    /// Integral gain I [1/s].
-    pub ki: f64,
-    /// Derivative gain D \[s\].
-    pub kd: f64,
+    /// K_p, K_i, K_d.
+    pub gains: PidGains,
     /// Derivative filter or ideal derivative.
     pub derivative: Derivative,
     /// Approximation of the integrator.
@@ -101,11 +138,9 @@ pub struct PidConfig {
 impl PidConfig {
     /// Gains with Simulink's defaults: N = 100 rad/s, forward Euler for integrator and filter,
     /// no limits, back-calculation anti-windup with the default gain rule.
-    pub fn new(kp: f64, ki: f64, kd: f64, sample_time_s: f64) -> Self {
+    pub fn new(gains: PidGains, sample_time_s: f64) -> Self {
         Self {
-            kp,
-            ki,
-            kd,
+            gains,
             derivative: Derivative::Filtered {
                 n_rad_s: 100.0,
                 method: IntegrationMethod::ForwardEuler,
@@ -117,6 +152,24 @@ impl PidConfig {
             anti_windup: AntiWindup::BackCalculation { gain_per_s: None },
             rolloff: None,
         }
+    }
+
+    /// The gains with filter coefficient N [rad/s] and trapezoidal (Tustin) integrator and
+    /// filter at sample time T \[s\], no limits (the tuner's and the rig's PID).
+    pub fn trapezoidal(gains: PidGains, n_rad_s: f64, sample_time_s: f64) -> Self {
+        Self {
+            integrator: IntegrationMethod::Trapezoidal,
+            derivative: Derivative::Filtered {
+                n_rad_s,
+                method: IntegrationMethod::Trapezoidal,
+            },
+            ..Self::new(gains, sample_time_s)
+        }
+    }
+
+    /// This configuration with other gains.
+    pub fn with_gains(&self, gains: PidGains) -> Self {
+        Self { gains, ..*self }
     }
 
     /// The continuous controller P + I/s + D·N·s/(s + N) (or P + I/s + D·s if ideal), times
@@ -131,16 +184,16 @@ impl PidConfig {
 
     fn continuous_pid_tf(&self) -> Result<TransferFunction> {
         let c = Domain::Continuous;
-        let mut tf = TransferFunction::gain(self.kp, c)?;
-        if self.ki != 0.0 {
-            tf = tf.parallel(&TransferFunction::new(vec![self.ki], vec![1.0, 0.0], c)?)?;
+        let mut tf = TransferFunction::gain(self.gains.kp, c)?;
+        if self.gains.ki != 0.0 {
+            tf = tf.parallel(&TransferFunction::new(vec![self.gains.ki], vec![1.0, 0.0], c)?)?;
         }
-        if self.kd != 0.0 {
+        if self.gains.kd != 0.0 {
             let d = match self.derivative {
                 Derivative::Filtered { n_rad_s, .. } => {
-                    TransferFunction::new(vec![self.kd * n_rad_s, 0.0], vec![1.0, n_rad_s], c)?
+                    TransferFunction::new(vec![self.gains.kd * n_rad_s, 0.0], vec![1.0, n_rad_s], c)?
                 }
-                Derivative::Ideal => TransferFunction::new(vec![self.kd, 0.0], vec![1.0], c)?,
+                Derivative::Ideal => TransferFunction::new(vec![self.gains.kd, 0.0], vec![1.0], c)?,
             };
             tf = tf.parallel(&d)?;
         }
@@ -160,27 +213,27 @@ impl PidConfig {
     fn discrete_pid_tf(&self) -> Result<TransferFunction> {
         let t = self.sample_time_s;
         let z = Domain::discrete(t)?;
-        let mut tf = TransferFunction::gain(self.kp, z)?;
-        if self.ki != 0.0 {
+        let mut tf = TransferFunction::gain(self.gains.kp, z)?;
+        if self.gains.ki != 0.0 {
             let (b0, b1) = self.integrator.weights();
             tf = tf.parallel(&TransferFunction::new(
-                vec![self.ki * t * b0, self.ki * t * b1],
+                vec![self.gains.ki * t * b0, self.gains.ki * t * b1],
                 vec![1.0, -1.0],
                 z,
             )?)?;
         }
-        if self.kd != 0.0 {
+        if self.gains.kd != 0.0 {
             let d = match self.derivative {
                 Derivative::Filtered { n_rad_s: n, method } => {
                     let (b0, b1) = method.weights();
                     TransferFunction::new(
-                        vec![self.kd * n, -self.kd * n],
+                        vec![self.gains.kd * n, -self.gains.kd * n],
                         vec![1.0 + n * t * b0, n * t * b1 - 1.0],
                         z,
                     )?
                 }
                 Derivative::Ideal => {
-                    TransferFunction::new(vec![self.kd / t, -self.kd / t], vec![1.0, 0.0], z)?
+                    TransferFunction::new(vec![self.gains.kd / t, -self.gains.kd / t], vec![1.0, 0.0], z)?
                 }
             };
             tf = tf.parallel(&d)?;
@@ -192,10 +245,10 @@ impl PidConfig {
     /// or without an integral term).
     pub fn back_calculation_gain_per_s(&self) -> f64 {
         match self.anti_windup {
-            _ if self.ki == 0.0 => 0.0,
+            _ if self.gains.ki == 0.0 => 0.0,
             AntiWindup::BackCalculation { gain_per_s: Some(kb) } => kb,
             AntiWindup::BackCalculation { gain_per_s: None } => {
-                let (p, i, d) = (self.kp.abs(), self.ki.abs(), self.kd.abs());
+                let (p, i, d) = (self.gains.kp.abs(), self.gains.ki.abs(), self.gains.kd.abs());
                 if i > 0.0 && d > 0.0 {
                     (i / d).sqrt()
                 } else if i > 0.0 && p > 0.0 {
@@ -209,9 +262,9 @@ impl PidConfig {
     }
 
     fn validate(&self) -> Result<()> {
-        check_finite("proportional gain P", self.kp)?;
-        check_finite("integral gain I [1/s]", self.ki)?;
-        check_finite("derivative gain D [s]", self.kd)?;
+        check_finite("proportional gain P", self.gains.kp)?;
+        check_finite("integral gain I [1/s]", self.gains.ki)?;
+        check_finite("derivative gain D [s]", self.gains.kd)?;
         check_positive("sample time [s]", self.sample_time_s)?;
         if let Derivative::Filtered { n_rad_s, method } = self.derivative {
             check_positive("derivative filter coefficient N [rad/s]", n_rad_s)?;
@@ -266,14 +319,14 @@ impl Pid {
             Derivative::Filtered { n_rad_s: n, method } => {
                 let (f0, f1) = method.weights();
                 let lead = 1.0 + n * t * f0;
-                (config.kd * n / lead, (1.0 - n * t * f1) / lead)
+                (config.gains.kd * n / lead, (1.0 - n * t * f1) / lead)
             }
-            Derivative::Ideal => (config.kd / t, 0.0),
+            Derivative::Ideal => (config.gains.kd / t, 0.0),
         };
         Ok(Self {
             config: *config,
-            int_now: t * config.ki * b0,
-            int_next: t * config.ki * b1,
+            int_now: t * config.gains.ki * b0,
+            int_next: t * config.gains.ki * b1,
             d_gain,
             d_pole,
             kb_t: config.back_calculation_gain_per_s() * t,
@@ -319,7 +372,7 @@ impl Controller for Pid {
             None => raw,
         };
         let d = self.d_gain * (e - self.e_prev) + self.d_pole * self.d_prev;
-        let pd = self.config.kp * e + d;
+        let pd = self.config.gains.kp * e + d;
         let mut unconstrained = pd + self.integrator + self.int_now * e;
         let (mut u, mut state) = self.stage.limit(unconstrained);
         let mut next = self.integrator + (self.int_now + self.int_next) * e;
@@ -327,7 +380,7 @@ impl Controller for Pid {
             AntiWindup::None => {}
             AntiWindup::BackCalculation { .. } => next += self.kb_t * (u - unconstrained),
             AntiWindup::Clamping => {
-                let push = self.config.ki * e;
+                let push = self.config.gains.ki * e;
                 let excess = unconstrained - u;
                 if state.is_saturated() && push * excess > 0.0 {
                     unconstrained = pd + self.integrator;

@@ -21,7 +21,7 @@
 //! the way up, so there the crossover is the top of the range.
 
 use crate::analysis::{Margins, StepInfo, margins, step_info};
-use crate::controller::{Derivative, IntegrationMethod, PidConfig};
+use crate::controller::{PidConfig, PidGains};
 use crate::error::{ControlError, Result};
 use crate::lti::{Domain, TransferFunction};
 use crate::poly::{self, C64};
@@ -62,12 +62,8 @@ pub enum PidStructure {
 /// A tuned controller with its verification.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PidTuning {
-    /// Proportional gain P.
-    pub kp: f64,
-    /// Integral gain I [1/s].
-    pub ki: f64,
-    /// Derivative gain D \[s\] (0 for PI).
-    pub kd: f64,
+    /// P, I [1/s], D \[s\] (D = 0 for PI), in the plant's units (see [`PidGains`]).
+    pub gains: PidGains,
     /// Derivative filter coefficient N [rad/s].
     pub n_rad_s: f64,
     /// Controller structure.
@@ -95,20 +91,12 @@ impl PidTuning {
     /// coefficient N and trapezoidal (Tustin) integrator and filter; other fields at their
     /// [`PidConfig::new`] defaults (no limits).
     pub fn pid_config(&self, sample_time_s: f64) -> PidConfig {
-        let mut c = PidConfig::new(self.kp, self.ki, self.kd, sample_time_s);
-        c.integrator = IntegrationMethod::Trapezoidal;
-        c.derivative = Derivative::Filtered {
-            n_rad_s: self.n_rad_s,
-            method: IntegrationMethod::Trapezoidal,
-        };
-        c
+        PidConfig::trapezoidal(self.gains, self.n_rad_s, sample_time_s)
     }
 }
 
 struct Candidate {
-    kp: f64,
-    ki: f64,
-    kd: f64,
+    gains: PidGains,
     n: f64,
     structure: PidStructure,
 }
@@ -211,17 +199,13 @@ fn solve_gains(plant: &TransferFunction, config: &PidTuneConfig, w: f64) -> Opti
     let ki = kp * w / r;
     if kp > 0.0 && kd >= 0.0 && kp * kp >= 4.0 * ki * kd {
         return Some(Candidate {
-            kp,
-            ki,
-            kd,
+            gains: PidGains::new(kp, ki, kd),
             n,
             structure: PidStructure::Pid,
         });
     }
     (a > 0.0 && b < 0.0).then(|| Candidate {
-        kp: a,
-        ki: -b * w,
-        kd: 0.0,
+        gains: PidGains::new(a, -b * w, 0.0),
         n,
         structure: PidStructure::Pi,
     })
@@ -259,15 +243,12 @@ fn accept(plant: &TransferFunction, config: &PidTuneConfig, w: f64) -> Option<(C
 
 fn controller_tf(c: &Candidate) -> Result<TransferFunction> {
     let cont = Domain::Continuous;
-    let pi = TransferFunction::new(vec![c.kp, c.ki], vec![1.0, 0.0], cont)?;
-    if c.kd == 0.0 {
+    let PidGains { kp, ki, kd } = c.gains;
+    let pi = TransferFunction::new(vec![kp, ki], vec![1.0, 0.0], cont)?;
+    if kd == 0.0 {
         return Ok(pi);
     }
-    pi.parallel(&TransferFunction::new(
-        vec![c.kd * c.n, 0.0],
-        vec![1.0, c.n],
-        cont,
-    )?)
+    pi.parallel(&TransferFunction::new(vec![kd * c.n, 0.0], vec![1.0, c.n], cont)?)
 }
 
 fn finish(c: Candidate, v: Verified, w: f64, range: (f64, f64)) -> Result<PidTuning> {
@@ -276,9 +257,7 @@ fn finish(c: Candidate, v: Verified, w: f64, range: (f64, f64)) -> Result<PidTun
     let response = closed_loop.step_response(dt, samples)?;
     let step = step_info(&response.time_s, &response.output, closed_loop.dc_gain())?;
     Ok(PidTuning {
-        kp: c.kp,
-        ki: c.ki,
-        kd: c.kd,
+        gains: c.gains,
         n_rad_s: c.n,
         structure: c.structure,
         crossover_rad_s: w,

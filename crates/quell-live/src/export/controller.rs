@@ -63,9 +63,9 @@ impl DiscretePid {
             Derivative::Filtered { n_rad_s: n, method } => {
                 let (f0, f1) = weights(method);
                 let lead = 1.0 + n * t * f0;
-                (config.kd * n / lead, (1.0 - n * t * f1) / lead)
+                (config.gains.kd * n / lead, (1.0 - n * t * f1) / lead)
             }
-            Derivative::Ideal => (config.kd / t, 0.0),
+            Derivative::Ideal => (config.gains.kd / t, 0.0),
         };
         let anti_windup = match config.anti_windup {
             AntiWindup::None => "none",
@@ -74,10 +74,10 @@ impl DiscretePid {
         };
         Ok(Self {
             sample_time_s: t,
-            kp: config.kp,
-            ki: config.ki,
-            int_now: t * config.ki * b0,
-            int_next: t * config.ki * b1,
+            kp: config.gains.kp,
+            ki: config.gains.ki,
+            int_now: t * config.gains.ki * b0,
+            int_next: t * config.gains.ki * b1,
             d_gain,
             d_pole,
             kb_t: config.back_calculation_gain_per_s() * t,

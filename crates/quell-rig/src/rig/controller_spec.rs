@@ -6,8 +6,8 @@
 use std::str::FromStr;
 
 use quell_control::controller::{
-    Controller, Derivative, IntegrationMethod, OutputLimits, Pid, PidConfig, Ppf, PpfConfig, Rolloff,
-    VelocityFeedback, VelocityFeedbackConfig,
+    Controller, OutputLimits, Pid, PidConfig, PidGains, Ppf, PpfConfig, Rolloff, VelocityFeedback,
+    VelocityFeedbackConfig,
 };
 use serde::{Deserialize, Serialize};
 
@@ -91,28 +91,40 @@ impl RolloffSpec {
     }
 }
 
+/// A PID as the rig runs it: Simulink-form P + I/s + D·N·s/(s + N) on e = 0 − y, with
+/// trapezoidal integrator and filter (as the tuner's controllers), no output limits (the DAQ
+/// and the amplifier limit), and, if given, the roll-off R(s) on e ahead of it. Serialized flat
+/// (`kp`, `ki`, `kd`, `filter_n_rad_s`, `rolloff`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PidSpec {
+    /// K_p [V/mm], K_i [V/(mm·s)], K_d [V·s/mm].
+    #[serde(flatten)]
+    pub gains: PidGains,
+    /// Derivative filter coefficient N [rad/s].
+    pub filter_n_rad_s: f64,
+    /// The low-pass roll-off on the error, if any (absent: the paper's PID).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolloff: Option<RolloffSpec>,
+}
+
+impl PidSpec {
+    /// The PID configuration with its roll-off at `sample_time_s` \[s\].
+    pub fn config(&self, sample_time_s: f64) -> PidConfig {
+        PidConfig {
+            rolloff: self.rolloff.map(|r| r.law()),
+            ..PidConfig::trapezoidal(self.gains, self.filter_n_rad_s, sample_time_s)
+        }
+    }
+}
+
 /// A controller with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum ControllerSpec {
     /// No control.
     None,
-    /// Simulink-form PID P + I/s + D·N·s/(s + N) on e = 0 − y, with trapezoidal integrator and
-    /// filter (as the tuner's controllers), no output limits (the DAQ and the amplifier limit),
-    /// and, if given, the roll-off R(s) on e ahead of it.
-    Pid {
-        /// P [V/mm].
-        kp: f64,
-        /// I [V/(mm·s)].
-        ki: f64,
-        /// D [V·s/mm].
-        kd: f64,
-        /// Derivative filter coefficient N [rad/s].
-        filter_n_rad_s: f64,
-        /// The low-pass roll-off on the error, if any (absent: the paper's PID).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        rolloff: Option<RolloffSpec>,
-    },
+    /// A PID ([`PidSpec`]).
+    Pid(PidSpec),
     /// u = −g·ω_c·s/(s + ω_c)·y.
     VelocityFeedback {
         /// g [V·s/mm].
@@ -136,39 +148,9 @@ impl ControllerSpec {
     pub fn kind(&self) -> ControllerKind {
         match self {
             Self::None => ControllerKind::None,
-            Self::Pid { .. } => ControllerKind::Pid,
+            Self::Pid(_) => ControllerKind::Pid,
             Self::VelocityFeedback { .. } => ControllerKind::VelocityFeedback,
             Self::Ppf { .. } => ControllerKind::Ppf,
-        }
-    }
-
-    /// The PID configuration of a `Pid` spec at `sample_time_s`.
-    pub fn pid_config(kp: f64, ki: f64, kd: f64, filter_n_rad_s: f64, sample_time_s: f64) -> PidConfig {
-        let mut c = PidConfig::new(kp, ki, kd, sample_time_s);
-        c.integrator = IntegrationMethod::Trapezoidal;
-        c.derivative = Derivative::Filtered {
-            n_rad_s: filter_n_rad_s,
-            method: IntegrationMethod::Trapezoidal,
-        };
-        c
-    }
-
-    /// The PID configuration of a `Pid` spec with its roll-off at `sample_time_s` \[s\] (`None`
-    /// for the other kinds).
-    pub fn pid(&self, sample_time_s: f64) -> Option<PidConfig> {
-        match *self {
-            Self::Pid {
-                kp,
-                ki,
-                kd,
-                filter_n_rad_s,
-                rolloff,
-            } => {
-                let mut c = Self::pid_config(kp, ki, kd, filter_n_rad_s, sample_time_s);
-                c.rolloff = rolloff.map(|r| r.law());
-                Some(c)
-            }
-            _ => None,
         }
     }
 
@@ -177,10 +159,7 @@ impl ControllerSpec {
         let t = sample_time_s;
         Ok(match *self {
             Self::None => None,
-            Self::Pid { .. } => match self.pid(t) {
-                Some(c) => Some(Box::new(Pid::new(&c)?)),
-                None => None,
-            },
+            Self::Pid(p) => Some(Box::new(Pid::new(&p.config(t))?)),
             Self::VelocityFeedback { gain, cutoff_rad_s } => {
                 Some(Box::new(VelocityFeedback::new(&VelocityFeedbackConfig {
                     gain,

@@ -164,10 +164,7 @@ impl ControllerSpec {
         };
         Ok(match *self {
             Self::None => None,
-            Self::Pid { .. } => match self.pid(t) {
-                Some(c) => Some(c.discrete_tf()?),
-                None => None,
-            },
+            Self::Pid(p) => Some(p.config(t).discrete_tf()?),
             Self::VelocityFeedback { gain, cutoff_rad_s } => {
                 let law = quell_control::controller::VelocityFeedback::new(&VelocityFeedbackConfig {
                     gain,

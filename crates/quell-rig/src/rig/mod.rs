@@ -31,13 +31,16 @@ mod mfc;
 
 pub use amplifier::AmplifierConfig;
 pub use calibration::{Calibration, CalibrationConfig, ModalCoupling, calibrate_sensor};
-pub use controller_spec::{ControllerKind, ControllerSpec, RolloffSpec};
+pub use controller_spec::{ControllerKind, ControllerSpec, PidSpec, RolloffSpec};
 pub use daq::{DaqConfig, quantize};
 pub use error::RigError;
 pub use exciter::ExciterConfig;
 pub use laser::LaserConfig;
 pub use loop_analysis::{LoopSummary, ModeDamping, analyze_controller, loop_plant};
 pub use mfc::MfcSensorConfig;
+/// The PID gains a [`PidSpec`] holds (quell-control's type, re-exported for the configurations
+/// that name a PID).
+pub use quell_control::controller::PidGains;
 
 use quell_control::controller::Controller;
 use serde::{Deserialize, Serialize};

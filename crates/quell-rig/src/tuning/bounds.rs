@@ -3,6 +3,7 @@
 //! [0.001, 10] spans four decades and a linear encoding would leave the lowest three with
 //! 0.1 % of the volume.
 
+use quell_control::controller::PidGains;
 use serde::{Deserialize, Serialize};
 
 use crate::plant::ConfigError;
@@ -61,23 +62,23 @@ impl GainBounds {
     }
 
     /// Whether every gain lies in its interval.
-    pub fn contains(&self, gains: &[f64; 3]) -> bool {
+    pub fn contains(&self, gains: &PidGains) -> bool {
         self.ranges()
             .iter()
-            .zip(gains)
-            .all(|(&(lo, hi), &g)| g >= lo && g <= hi)
+            .zip(gains.to_array())
+            .all(|(&(lo, hi), g)| g >= lo && g <= hi)
     }
 
     /// The gains clamped into the box.
-    pub fn clamp(&self, gains: &[f64; 3]) -> [f64; 3] {
-        let r = self.ranges();
-        std::array::from_fn(|i| gains[i].clamp(r[i].0, r[i].1))
+    pub fn clamp(&self, gains: &PidGains) -> PidGains {
+        let (r, g) = (self.ranges(), gains.to_array());
+        PidGains::from_array(std::array::from_fn(|i| g[i].clamp(r[i].0, r[i].1)))
     }
 
     /// Genes → gains.
-    pub(crate) fn decode(&self, scale: SearchScale, genes: &[f64; 3]) -> [f64; 3] {
+    pub(crate) fn decode(&self, scale: SearchScale, genes: &[f64; 3]) -> PidGains {
         let r = self.ranges();
-        std::array::from_fn(|i| {
+        PidGains::from_array(std::array::from_fn(|i| {
             let (lo, hi) = r[i];
             let z = genes[i].clamp(0.0, 1.0);
             match scale {
@@ -86,12 +87,12 @@ impl GainBounds {
                     .clamp(lo, hi),
                 SearchScale::Linear => lo + z * (hi - lo),
             }
-        })
+        }))
     }
 
     /// Gains → genes (clamped into [0, 1]).
-    pub(crate) fn encode(&self, scale: SearchScale, gains: &[f64; 3]) -> [f64; 3] {
-        let r = self.ranges();
+    pub(crate) fn encode(&self, scale: SearchScale, gains: &PidGains) -> [f64; 3] {
+        let (r, gains) = (self.ranges(), gains.to_array());
         std::array::from_fn(|i| {
             let (lo, hi) = r[i];
             let g = gains[i].clamp(lo, hi);

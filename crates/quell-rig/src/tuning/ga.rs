@@ -11,7 +11,7 @@
 //! best individual ever seen is returned, so the tuned PID is never worse than the initial one
 //! when that lies inside the bounds (the initial individual carries the exact initial gains).
 
-use quell_control::controller::PidConfig;
+use quell_control::controller::{PidConfig, PidGains};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -127,12 +127,14 @@ pub struct GenerationStats {
 /// The GA's outcome.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GaResult {
-    /// Tuned (K_p, K_i, K_d).
-    pub gains: [f64; 3],
+    /// Tuned gains (serialized as [K_p, K_i, K_d]).
+    #[serde(serialize_with = "PidGains::serialize_array")]
+    pub gains: PidGains,
     /// Their score.
     pub objective: f64,
-    /// The initial gains as given.
-    pub initial_gains: [f64; 3],
+    /// The initial gains as given (serialized as [K_p, K_i, K_d]).
+    #[serde(serialize_with = "PidGains::serialize_array")]
+    pub initial_gains: PidGains,
     /// Their score (with the exact initial gains).
     pub initial_objective: f64,
     /// Whether the initial gains lie in the bounds (else the clamped gains seeded the GA and
@@ -149,30 +151,25 @@ pub struct GaResult {
 impl GaResult {
     /// The tuned controller on `template`.
     pub fn pid_config(&self, template: &PidConfig) -> PidConfig {
-        PidConfig {
-            kp: self.gains[0],
-            ki: self.gains[1],
-            kd: self.gains[2],
-            ..*template
-        }
+        template.with_gains(self.gains)
     }
 }
 
 #[derive(Debug, Clone, Copy)]
 struct Individual {
     genes: [f64; 3],
-    gains: [f64; 3],
+    gains: PidGains,
     score: Option<f64>,
 }
 
-/// Tunes (K_p, K_i, K_d) of `template` on the free `test` of `rig`, seeded with `initial`,
+/// Tunes the gains of `template` on the free `test` of `rig`, seeded with `initial`,
 /// with the closed-loop penalty of `guard` if given. `progress(generation done, generations,
 /// best so far)` is called on the calling thread after each generation.
 pub fn tune_pid_ga<P: Plant + Clone + Sync>(
     rig: &Rig<P>,
     test: &TestKind,
     template: &PidConfig,
-    initial: [f64; 3],
+    initial: PidGains,
     config: &GaConfig,
     guard: Option<LoopGuard>,
     progress: &(dyn Fn(usize, usize, f64) + Sync),

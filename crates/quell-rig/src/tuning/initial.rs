@@ -26,7 +26,7 @@
 //! until the gains lie inside the bounds, by a descending scan (20 caps per decade) and 20
 //! bisections in log ω.
 
-use quell_control::controller::PidConfig;
+use quell_control::controller::{PidConfig, PidGains};
 use quell_control::lti::TransferFunction;
 use quell_control::tune::{PidTuneConfig, PidTuning, tune_pid};
 use quell_ident::{FreeDecayConfig, identify_free_decay};
@@ -108,8 +108,8 @@ pub struct IdentifiedMode {
 pub struct InitialPid {
     /// The identified mode.
     pub identified: IdentifiedMode,
-    /// (K_p, K_i, K_d).
-    pub gains: [f64; 3],
+    /// K_p, K_i, K_d.
+    pub gains: PidGains,
     /// Derivative filter N [rad/s].
     pub filter_n_rad_s: f64,
     /// Design crossover [rad/s].
@@ -152,7 +152,7 @@ pub fn initial_pid<P: Plant + Clone>(
             transfer_den,
             warnings: decay.warnings,
         },
-        gains: [tuning.kp, tuning.ki, tuning.kd],
+        gains: tuning.gains,
         filter_n_rad_s: tuning.n_rad_s,
         crossover_rad_s: tuning.crossover_rad_s,
         cap_rad_s: cap,
@@ -204,11 +204,7 @@ fn within_bounds(
     tune_below: &dyn Fn(f64) -> Result<PidTuning, quell_control::ControlError>,
 ) -> Result<(PidTuning, f64), RigError> {
     config.bounds.validate(super::SearchScale::Linear)?;
-    let inside = |cap: f64| {
-        tune_below(cap)
-            .ok()
-            .filter(|t| config.bounds.contains(&[t.kp, t.ki, t.kd]))
-    };
+    let inside = |cap: f64| tune_below(cap).ok().filter(|t| config.bounds.contains(&t.gains));
     let step = 10f64.powf(1.0 / 20.0);
     let (mut good, mut bad) = (top, top);
     let mut found = inside(top);

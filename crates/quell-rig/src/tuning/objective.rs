@@ -14,7 +14,7 @@
 //! below the limits ([`super::guard`]).
 
 use quell_control::analysis::itae;
-use quell_control::controller::{Pid, PidConfig};
+use quell_control::controller::{Pid, PidConfig, PidGains};
 use serde::{Deserialize, Serialize};
 
 use super::LoopGuard;
@@ -87,14 +87,9 @@ impl<P: Plant + Clone> PidObjective<P> {
         self
     }
 
-    /// The template with these gains (K_p, K_i, K_d).
-    pub fn pid_config(&self, gains: &[f64; 3]) -> PidConfig {
-        PidConfig {
-            kp: gains[0],
-            ki: gains[1],
-            kd: gains[2],
-            ..self.template
-        }
+    /// The template with these gains.
+    pub fn pid_config(&self, gains: &PidGains) -> PidConfig {
+        self.template.with_gains(*gains)
     }
 
     /// The rig at the release and the excitation record.
@@ -103,7 +98,7 @@ impl<P: Plant + Clone> PidObjective<P> {
     }
 
     /// Scores the gains.
-    pub fn evaluate(&self, gains: &[f64; 3]) -> Result<ObjectiveValue, RigError> {
+    pub fn evaluate(&self, gains: &PidGains) -> Result<ObjectiveValue, RigError> {
         let mut pid = Pid::new(&self.pid_config(gains))?;
         let (y, clamped) = self.released.decay_laser_mm(&mut pid)?;
         let record = &self.released.record;
@@ -134,7 +129,7 @@ impl<P: Plant + Clone> PidObjective<P> {
     }
 
     /// The score, or +∞ if the run failed or is not finite (what the GA ranks).
-    pub fn value(&self, gains: &[f64; 3]) -> f64 {
+    pub fn value(&self, gains: &PidGains) -> f64 {
         match self.evaluate(gains) {
             Ok(v) if v.value.is_finite() => v.value,
             _ => f64::INFINITY,

@@ -5,7 +5,9 @@
 //! (first frequency, patch capacitances, settling-time estimate) are `None` here and resolved
 //! by the study job from the built model, as documented on each field.
 
-use quell_rig::rig::{AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, RolloffSpec};
+use quell_rig::rig::{
+    AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, PidGains, RolloffSpec,
+};
 use quell_rig::tuning::{GaConfig, LoopLimits};
 
 /// All study settings (every table optional).
@@ -207,12 +209,8 @@ pub struct ControllerSetting {
 pub enum ControlLaw {
     /// PID on e = 0 − y.
     Pid {
-        /// K_p [V/mm].
-        kp: f64,
-        /// K_i [V/(mm·s)].
-        ki: f64,
-        /// K_d [V·s/mm].
-        kd: f64,
+        /// `kp` [V/mm], `ki` [V/(mm·s)], `kd` [V·s/mm].
+        gains: PidGains,
         /// Derivative filter N [rad/s]; `None`: the initial PID's.
         filter_n_rad_s: Option<f64>,
     },

@@ -354,12 +354,10 @@ impl From<&ControllerSetting> for RawController {
         };
         match c.law {
             ControlLaw::Pid {
-                kp,
-                ki,
-                kd,
+                gains,
                 filter_n_rad_s,
             } => {
-                (raw.kp, raw.ki, raw.kd) = (Some(kp), Some(ki), Some(kd));
+                (raw.kp, raw.ki, raw.kd) = (Some(gains.kp), Some(gains.ki), Some(gains.kd));
                 raw.filter_n_rad_s = filter_n_rad_s;
             }
             ControlLaw::VelocityFeedback { gain, cutoff_rad_s } => {

@@ -18,7 +18,7 @@ use crate::raw::{
     RawTest, RawTuning,
 };
 use quell_rig::plant::ConfigError;
-use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, RolloffSpec};
+use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, PidGains, RolloffSpec};
 use quell_rig::tuning::{GaConfig, GainBounds, LoopLimits, Objective, SearchScale};
 
 /// Capacitance standing in for a patch's own while the amplifier rules are checked [F].
@@ -274,9 +274,11 @@ fn law(c: &Checker<'_>, base: &str, r: &RawController) -> Result<ControlLaw, Sce
     let need = |key: &str, v: Option<f64>| v.ok_or_else(|| c.missing(base, key, None));
     Ok(match kind {
         0 => ControlLaw::Pid {
-            kp: c.non_negative(&path("kp"), need("kp", r.kp)?)?,
-            ki: c.non_negative(&path("ki"), need("ki", r.ki)?)?,
-            kd: c.non_negative(&path("kd"), need("kd", r.kd)?)?,
+            gains: PidGains {
+                kp: c.non_negative(&path("kp"), need("kp", r.kp)?)?,
+                ki: c.non_negative(&path("ki"), need("ki", r.ki)?)?,
+                kd: c.non_negative(&path("kd"), need("kd", r.kd)?)?,
+            },
             filter_n_rad_s: c.positive_opt(&path("filter_n_rad_s"), r.filter_n_rad_s)?,
         },
         1 => ControlLaw::VelocityFeedback {

@@ -30,8 +30,8 @@ pub use live::{StudyRig, study_rig};
 pub use plants::{DAMPED_MODES, MAX_DAMPING_RATE_PER_STEP};
 pub use progress::{Progress, ProgressFn, Stage};
 pub use result::{
-    Authority, Check, Confirmation, ControllerLoop, Controllers, Gains, ModeShape, NamedController,
-    PanelGrid, PatchOutline, RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
+    Authority, Check, Confirmation, ControllerLoop, Controllers, ModeShape, NamedController, PanelGrid,
+    PatchOutline, RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
 };
 pub use settings::JobConfig;
 
@@ -48,10 +48,9 @@ use plants::RigModel;
 use quell_rig::plant::{Plant, StateSpacePlant};
 use quell_rig::protocol::SETTLING_DEFINITION;
 use quell_rig::rig::{
-    ControllerSpec, Feedback, ModalCoupling, Rig, RolloffSpec, analyze_controller, calibrate_sensor,
-    loop_plant,
+    ControllerSpec, Feedback, ModalCoupling, PidSpec, Rig, analyze_controller, calibrate_sensor, loop_plant,
 };
-use quell_rig::tuning::{InitialPid, LoopGuard, initial_pid, tune_pid_ga};
+use quell_rig::tuning::{LoopGuard, initial_pid, tune_pid_ga};
 use quell_scenario::{PatchRole, Scenario};
 use settings::Settings;
 
@@ -118,7 +117,17 @@ pub fn run_study(
     timing.tuning_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let controllers = controller_list(&settings, &initial, &ga.gains);
+    let initial_pid = PidSpec {
+        gains: initial.gains,
+        filter_n_rad_s: initial.filter_n_rad_s,
+        rolloff: None,
+    };
+    let tuned_pid = PidSpec {
+        gains: ga.gains,
+        rolloff: settings.rolloff,
+        ..initial_pid
+    };
+    let controllers = controller_list(&settings, initial_pid, tuned_pid);
     let closed_loop = closed_loops(&model, rig.config(), &study.rig.laser_probe, &controllers)?;
     let ratings = patch_ratings(scenario);
     let (tests, runs) = runs::run_matrix(&rig, &settings.tests, &controllers, &ratings, progress)?;
@@ -168,11 +177,11 @@ pub fn run_study(
         identified: initial.identified.clone(),
         calibration,
         controllers: Controllers {
-            initial_pid: gains(&initial.config, None),
+            initial_pid,
             initial_crossover_rad_s: initial.crossover_rad_s,
             initial_phase_margin_deg: initial.phase_margin_deg,
             loop_static_gain_mm_per_v,
-            tuned_pid: gains(&tuned, settings.rolloff),
+            tuned_pid,
             extra: controllers[3..]
                 .iter()
                 .map(|(name, spec)| NamedController {
@@ -284,28 +293,16 @@ fn modal_coupling(
 
 /// No control, the initial PID, the tuned PID (with the scenario's roll-off, if any), then the
 /// scenario's laws.
-fn controller_list(
-    settings: &Settings,
-    initial: &InitialPid,
-    tuned: &[f64; 3],
-) -> Vec<(String, ControllerSpec)> {
-    let n = initial.filter_n_rad_s;
-    let pid = |[kp, ki, kd]: [f64; 3], rolloff| ControllerSpec::Pid {
-        kp,
-        ki,
-        kd,
-        filter_n_rad_s: n,
-        rolloff,
-    };
+fn controller_list(settings: &Settings, initial: PidSpec, tuned: PidSpec) -> Vec<(String, ControllerSpec)> {
     let mut list = vec![
         ("none".to_owned(), ControllerSpec::None),
-        ("initial_pid".to_owned(), pid(initial.gains, None)),
-        ("tuned_pid".to_owned(), pid(*tuned, settings.rolloff)),
+        ("initial_pid".to_owned(), ControllerSpec::Pid(initial)),
+        ("tuned_pid".to_owned(), ControllerSpec::Pid(tuned)),
     ];
     list.extend(settings.extra.iter().map(|(name, law)| {
         (
             name.clone(),
-            settings::extra_spec(law, settings.exciter_frequency_hz, n),
+            settings::extra_spec(law, settings.exciter_frequency_hz, initial.filter_n_rad_s),
         )
     }));
     list
@@ -347,20 +344,6 @@ fn closed_loops(
         }
     }
     Ok(loops)
-}
-
-fn gains(c: &PidConfig, rolloff: Option<RolloffSpec>) -> Gains {
-    let filter_n_rad_s = match c.derivative {
-        quell_control::controller::Derivative::Filtered { n_rad_s, .. } => n_rad_s,
-        _ => f64::INFINITY,
-    };
-    Gains {
-        kp: c.kp,
-        ki: c.ki,
-        kd: c.kd,
-        filter_n_rad_s,
-        rolloff,
-    }
 }
 
 fn rig_model_summary(model: &RigModel, settings: &Settings, laser_probe: &str) -> RigModelSummary {

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::placement::PanelDensity;
 use quell_rig::protocol::{Comparison, Spectra, TestKind, TestMetrics, TestRecord};
-use quell_rig::rig::{Calibration, ControllerSpec, LoopSummary, RigConfig, RolloffSpec};
+use quell_rig::rig::{Calibration, ControllerSpec, LoopSummary, PidSpec, RigConfig};
 use quell_rig::tuning::{GaResult, IdentifiedMode};
 
 /// Everything the study found.
@@ -92,27 +92,11 @@ pub struct RigModelSummary {
     pub laser_probe: String,
 }
 
-/// PID gains.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Gains {
-    /// K_p [V/mm].
-    pub kp: f64,
-    /// K_i [V/(mm·s)].
-    pub ki: f64,
-    /// K_d [V·s/mm].
-    pub kd: f64,
-    /// Derivative filter N [rad/s].
-    pub filter_n_rad_s: f64,
-    /// The low-pass roll-off on the error ahead of the PID (absent: the paper's PID).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rolloff: Option<RolloffSpec>,
-}
-
 /// The controllers of the study.
 #[derive(Debug, Clone, Serialize)]
 pub struct Controllers {
-    /// From the identified transfer function.
-    pub initial_pid: Gains,
+    /// From the identified transfer function (gains, filter N, no roll-off).
+    pub initial_pid: PidSpec,
     /// Design crossover of the initial PID [rad/s].
     pub initial_crossover_rad_s: f64,
     /// Its phase margin on H(s) \[deg\].
@@ -120,8 +104,8 @@ pub struct Controllers {
     /// The rig model's static gain from the DAQ command to the feedback signal [mm/V] (the
     /// initial design assumes 1, the unit static gain of the paper's H(s) in mm).
     pub loop_static_gain_mm_per_v: f64,
-    /// From the GA.
-    pub tuned_pid: Gains,
+    /// From the GA (its gains, the initial PID's filter N, the scenario's roll-off if any).
+    pub tuned_pid: PidSpec,
     /// Extra laws of the scenario.
     pub extra: Vec<NamedController>,
 }

@@ -14,7 +14,7 @@ use super::plants::RigModel;
 use quell_rig::plant::ConfigError;
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::{
-    AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig,
+    AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, PidSpec, RigConfig,
     RolloffSpec,
 };
 use quell_rig::tuning::{CrossoverCap, GaConfig, InitialPidConfig, LoopLimits};
@@ -286,17 +286,13 @@ pub(crate) fn extra_spec(law: &ControlLaw, f1: f64, filter_n_rad_s: f64) -> Cont
     let w1 = TAU * f1;
     match *law {
         ControlLaw::Pid {
-            kp,
-            ki,
-            kd,
+            gains,
             filter_n_rad_s: n,
-        } => ControllerSpec::Pid {
-            kp,
-            ki,
-            kd,
+        } => ControllerSpec::Pid(PidSpec {
+            gains,
             filter_n_rad_s: n.unwrap_or(filter_n_rad_s),
             rolloff: None,
-        },
+        }),
         ControlLaw::VelocityFeedback { gain, cutoff_rad_s } => ControllerSpec::VelocityFeedback {
             gain,
             cutoff_rad_s: cutoff_rad_s.unwrap_or(10.0 * w1),

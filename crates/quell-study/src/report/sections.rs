@@ -5,7 +5,7 @@
 
 use crate::job::StudyResult;
 use quell_report::{FigureRef, Report, Section};
-use quell_rig::rig::{ControllerSpec, RolloffSpec};
+use quell_rig::rig::{ControllerSpec, PidGains, PidSpec, RolloffSpec};
 
 use super::names::Labels;
 use super::{Fig, Meta, tables};
@@ -164,13 +164,11 @@ pub(super) fn rolloff_text(r: &RolloffSpec) -> String {
 fn spec_text(spec: &ControllerSpec) -> String {
     match *spec {
         ControllerSpec::None => "no control".to_owned(),
-        ControllerSpec::Pid {
-            kp,
-            ki,
-            kd,
+        ControllerSpec::Pid(PidSpec {
+            gains: PidGains { kp, ki, kd },
             filter_n_rad_s,
             rolloff,
-        } => {
+        }) => {
             let pid = format!(
                 "PID Kp = {kp} V/mm, Ki = {ki} V/(mm·s), Kd = {kd} V·s/mm, N = {filter_n_rad_s:.4} rad/s"
             );

@@ -1,9 +1,10 @@
 //! The report's tables: frequencies, gains, the test matrix with its reductions, the checks,
 //! the reduced-vs-full comparison, the control authority and the timing.
 
-use crate::job::{Confirmation, Gains, StudyResult, TestSummary};
+use crate::job::{Confirmation, StudyResult, TestSummary};
 use quell_report::{Cell, Table};
 use quell_rig::protocol::TestMetrics;
+use quell_rig::rig::PidSpec;
 
 use super::controller_title;
 
@@ -37,12 +38,12 @@ pub fn frequencies(r: &StudyResult) -> Table {
     t
 }
 
-fn gain_row(name: &str, g: &Gains) -> Vec<Cell> {
+fn gain_row(name: &str, g: &PidSpec) -> Vec<Cell> {
     vec![
         Cell::text(name),
-        num(g.kp, "V/mm", 4),
-        num(g.ki, "V/(mm·s)", 4),
-        num(g.kd, "V·s/mm", 4),
+        num(g.gains.kp, "V/mm", 4),
+        num(g.gains.ki, "V/(mm·s)", 4),
+        num(g.gains.kd, "V·s/mm", 4),
         if g.filter_n_rad_s.is_finite() {
             num(g.filter_n_rad_s, "rad/s", 4)
         } else {

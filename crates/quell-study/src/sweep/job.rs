@@ -160,14 +160,14 @@ fn run_figures(scenario: &Scenario, config: &JobConfig) -> Result<Vec<Option<f64
             .find(|t| t.test == "free" && t.controller == controller)
             .and_then(|t| t.settling_time_s)
     };
-    let [kp, ki, kd] = result.tuning.ga.gains;
+    let gains = result.tuning.ga.gains;
     Ok(vec![
         result.modes_hz.first().copied(),
         Some(result.identified.damping_ratio),
         Some(result.identified.frequency_hz),
-        Some(kp),
-        Some(ki),
-        Some(kd),
+        Some(gains.kp),
+        Some(gains.ki),
+        Some(gains.kd),
         settling("none"),
         settling("tuned_pid"),
         Some(result.checks.iter().filter(|c| !c.passed).count() as f64),

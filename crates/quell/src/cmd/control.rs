@@ -14,10 +14,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, anyhow};
-use quell_control::controller::{Controller, Derivative, IntegrationMethod, Pid, PidConfig};
+use quell_control::controller::{Controller, Derivative, IntegrationMethod, Pid, PidConfig, PidGains};
 use quell_live::runtime::{self, Ending, Log, RuntimeConfig, RuntimeReport};
 use quell_live::safety::SafetyConfig;
-use quell_rig::rig::ControllerSpec;
+use quell_rig::rig::{ControllerSpec, PidSpec};
 use serde_json::{Value, json};
 
 use crate::exit::{Failure, Outcome};
@@ -165,13 +165,12 @@ fn pid_from_gains(text: &str, sample_time_s: f64) -> Result<Box<dyn Controller>,
         .collect::<Result<_, _>>()
         .map_err(|e| Failure::input(anyhow!("--pid {text}: {e}")))?;
     let config = match values[..] {
-        [kp, ki, kd, n] => ControllerSpec::pid_config(kp, ki, kd, n, sample_time_s),
-        [kp, ki, kd] => {
-            let mut c = PidConfig::new(kp, ki, kd, sample_time_s);
-            c.integrator = IntegrationMethod::Trapezoidal;
-            c.derivative = Derivative::Ideal;
-            c
-        }
+        [kp, ki, kd, n] => PidConfig::trapezoidal(PidGains::new(kp, ki, kd), n, sample_time_s),
+        [kp, ki, kd] => PidConfig {
+            integrator: IntegrationMethod::Trapezoidal,
+            derivative: Derivative::Ideal,
+            ..PidConfig::new(PidGains::new(kp, ki, kd), sample_time_s)
+        },
         _ => {
             return Err(Failure::input(anyhow!(
                 "--pid {text}: needs KP,KI,KD or KP,KI,KD,N"
@@ -206,13 +205,11 @@ pub(crate) fn spec_from_summary(path: &PathBuf, law: &str) -> Result<ControllerS
                     .map_err(|e| bad(&format!("controllers.{key}.rolloff: {e}")))?,
             ),
         };
-        Ok(ControllerSpec::Pid {
-            kp: get("kp")?,
-            ki: get("ki")?,
-            kd: get("kd")?,
+        Ok(ControllerSpec::Pid(PidSpec {
+            gains: PidGains::new(get("kp")?, get("ki")?, get("kd")?),
             filter_n_rad_s: get("filter_n_rad_s")?,
             rolloff,
-        })
+        }))
     };
     match law {
         "tuned" => gains("tuned_pid"),

@@ -98,20 +98,13 @@ fn write(path: &Path, text: &[u8]) -> Outcome {
 
 fn run_controller(args: ControllerArgs) -> Outcome {
     let spec = super::control::spec_from_summary(&args.file, &args.law)?;
-    let ControllerSpec::Pid {
-        kp,
-        ki,
-        kd,
-        filter_n_rad_s,
-        rolloff,
-    } = spec
-    else {
+    let ControllerSpec::Pid(pid) = spec else {
         return Err(Failure::input(anyhow!(
             "--law {}: only PID laws export",
             args.law
         )));
     };
-    if rolloff.is_some() {
+    if pid.rolloff.is_some() {
         return Err(Failure::input(anyhow!(
             "--law {}: the PID has a low-pass roll-off (controllers.*.rolloff), which the C and \
              FMU export does not generate; exporting the PID without it would change the law",
@@ -122,7 +115,7 @@ fn run_controller(args: ControllerArgs) -> Outcome {
         Some(fs) => fs,
         None => summary_sample_rate(&args.file)?,
     };
-    let mut config = ControllerSpec::pid_config(kp, ki, kd, filter_n_rad_s, 1.0 / fs);
+    let mut config = pid.config(1.0 / fs);
     if let Some(text) = &args.limits {
         let v: Vec<f64> = text
             .split(',')

@@ -166,9 +166,9 @@ fn document(t: &PidTuning) -> Value {
         .collect();
     json!({
         "form": "C(s) = P + I/s + D*N*s/(s + N)",
-        "kp": t.kp,
-        "ki": t.ki,
-        "kd": t.kd,
+        "kp": t.gains.kp,
+        "ki": t.gains.ki,
+        "kd": t.gains.kd,
         "n": t.n_rad_s,
         "structure": structure_name(t.structure),
         "phase_margin_deg": t.margins.phase_margin_deg(),
@@ -197,9 +197,9 @@ fn print_text(t: &PidTuning) {
         "PID (Simulink parallel form C(s) = P + I/s + D·N·s/(s + N)), {}",
         structure_name(t.structure).to_uppercase()
     );
-    println!("  P = {:.6}", t.kp);
-    println!("  I = {:.6} 1/s", t.ki);
-    println!("  D = {:.6} s", t.kd);
+    println!("  P = {:.6}", t.gains.kp);
+    println!("  I = {:.6} 1/s", t.gains.ki);
+    println!("  D = {:.6} s", t.gains.kd);
     println!("  N = {:.4} rad/s", t.n_rad_s);
     println!("Crossover           {:.4} rad/s", t.crossover_rad_s);
     println!(

@@ -3,7 +3,8 @@
 
 use std::fmt::Write as _;
 
-use quell_study::job::{Gains, StudyResult, TestSummary};
+use quell_rig::rig::PidSpec;
+use quell_study::job::{StudyResult, TestSummary};
 
 use quell_study::report::{Labels, controller_title};
 
@@ -58,10 +59,10 @@ fn identified(out: &mut String, r: &StudyResult) {
 
 fn gains(out: &mut String, r: &StudyResult) {
     let c = &r.controllers;
-    let line = |name: &str, g: &Gains| {
+    let line = |name: &str, g: &PidSpec| {
         format!(
             "  {name:<12} Kp = {:.4} V/mm, Ki = {:.4} V/(mm s), Kd = {:.4} V s/mm",
-            g.kp, g.ki, g.kd
+            g.gains.kp, g.gains.ki, g.gains.kd
         )
     };
     let _ = writeln!(out, "controllers:");
