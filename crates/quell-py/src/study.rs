@@ -125,7 +125,7 @@ pub fn run_study<'py>(
             "test",
             json_to_py(py, &serde_json::to_value(r.test).unwrap_or_default())?,
         )?;
-        d.set_item("controller", run.controller)?;
+        d.set_item("controller", run.controller.name())?;
         d.set_item("sample_rate_hz", r.sample_rate_hz)?;
         d.set_item("release_index", r.release_index)?;
         d.set_item("time_s", r.time_s.into_pyarray(py))?;

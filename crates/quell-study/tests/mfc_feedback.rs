@@ -17,7 +17,7 @@
 //! spillover guard.
 
 use quell_scenario::{Scenario, embedded};
-use quell_study::job::{JobConfig, StudyResult, run_study};
+use quell_study::job::{ControllerId, JobConfig, StudyResult, run_study};
 
 /// The embedded board's text without its `[tuning.rolloff]` table.
 fn without_rolloff(text: &str) -> String {
@@ -55,7 +55,7 @@ fn mfc_study(name: &str) -> StudyResult {
     run_study(&mfc, &config, &|_| {}).expect("the study runs")
 }
 
-fn free_settling_s(r: &StudyResult, controller: &str) -> f64 {
+fn free_settling_s(r: &StudyResult, controller: ControllerId) -> f64 {
     r.tests
         .iter()
         .find(|s| s.test == "free" && s.controller == controller)
@@ -69,7 +69,7 @@ fn mfc_feedback_has_one_calibration_sign_and_damps_both_boards() {
     for name in ["single-board", "double-board"] {
         let r = mfc_study(name);
         let cal = r.calibration.expect("a calibrated sensor");
-        let ratio = free_settling_s(&r, "tuned_pid") / free_settling_s(&r, "none");
+        let ratio = free_settling_s(&r, ControllerId::TunedPid) / free_settling_s(&r, ControllerId::None);
         eprintln!(
             "{name}: {:.5} mm/V from the model, {:.5} measured, sensor volts lead the laser by {:.1}°; \
              tuned settling {:.1} % of uncontrolled",

@@ -8,7 +8,7 @@
 //! and PM ≥ 30°. The thresholds are the issue's, written here as literals.
 
 use quell_scenario::{Scenario, embedded};
-use quell_study::job::{JobConfig, StudyResult, TestSummary, run_study};
+use quell_study::job::{ControllerId, JobConfig, StudyResult, TestSummary, run_study};
 
 const EMBEDDED_DAMPING: &str = r#"[damping]
 kind = "rayleigh"
@@ -38,7 +38,7 @@ fn study(scenario: &Scenario) -> StudyResult {
     run_study(scenario, &config, &|_| {}).expect("the study runs")
 }
 
-fn summary<'a>(r: &'a StudyResult, test: &str, controller: &str) -> &'a TestSummary {
+fn summary<'a>(r: &'a StudyResult, test: &str, controller: ControllerId) -> &'a TestSummary {
     r.tests
         .iter()
         .find(|s| s.test == test && s.controller == controller)
@@ -48,13 +48,19 @@ fn summary<'a>(r: &'a StudyResult, test: &str, controller: &str) -> &'a TestSumm
 fn assert_damped(r: &StudyResult, label: &str) {
     let ratios = &r.rig_model.damping_ratios;
     eprintln!("{label}: rig model ζ {ratios:?}");
-    let (none, tuned) = (summary(r, "free", "none"), summary(r, "free", "tuned_pid"));
+    let (none, tuned) = (
+        summary(r, "free", ControllerId::None),
+        summary(r, "free", ControllerId::TunedPid),
+    );
     let t_none = none.settling_time_s.expect("the uncontrolled decay settles");
     let t_tuned = tuned.settling_time_s.expect("the tuned controller settles");
     eprintln!("{label}: settling tuned {t_tuned:.3} s vs uncontrolled {t_none:.3} s");
     assert!(t_tuned <= 0.4 * t_none, "{label}: {t_tuned} vs {t_none} s");
     for test in ["noise", "sine"] {
-        let (n, t) = (summary(r, test, "none"), summary(r, test, "tuned_pid"));
+        let (n, t) = (
+            summary(r, test, ControllerId::None),
+            summary(r, test, ControllerId::TunedPid),
+        );
         eprintln!(
             "{label}: {test} residual tuned {:.4} mm vs uncontrolled {:.4} mm",
             1e3 * t.residual_amplitude_m,
@@ -68,7 +74,7 @@ fn assert_damped(r: &StudyResult, label: &str) {
     let s = &r
         .closed_loop
         .iter()
-        .find(|l| l.controller == "tuned_pid")
+        .find(|l| l.controller == ControllerId::TunedPid)
         .expect("the tuned loop")
         .summary;
     eprintln!(

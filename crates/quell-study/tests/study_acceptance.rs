@@ -10,7 +10,7 @@
 //! are the issue's.
 
 use quell_scenario::{Scenario, embedded};
-use quell_study::job::{JobConfig, StudyResult, run_study};
+use quell_study::job::{ControllerId, JobConfig, StudyResult, run_study};
 
 // The issues' thresholds, written here as literals (not imported from the code under test).
 /// Tuned settling over uncontrolled settling, at most.
@@ -26,7 +26,11 @@ fn study(name: &str) -> StudyResult {
     run_study(&scenario, &JobConfig::default(), &|_| {}).expect("the study runs")
 }
 
-fn summary<'a>(r: &'a StudyResult, test: &str, controller: &str) -> &'a quell_study::job::TestSummary {
+fn summary<'a>(
+    r: &'a StudyResult,
+    test: &str,
+    controller: ControllerId,
+) -> &'a quell_study::job::TestSummary {
     r.tests
         .iter()
         .find(|s| s.test == test && s.controller == controller)
@@ -34,8 +38,8 @@ fn summary<'a>(r: &'a StudyResult, test: &str, controller: &str) -> &'a quell_st
 }
 
 fn assert_targets(r: &StudyResult) {
-    let none = summary(r, "free", "none");
-    let tuned = summary(r, "free", "tuned_pid");
+    let none = summary(r, "free", ControllerId::None);
+    let tuned = summary(r, "free", ControllerId::TunedPid);
     let (t_none, t_tuned) = (
         none.settling_time_s
             .expect("the uncontrolled decay settles within its record"),
@@ -46,7 +50,7 @@ fn assert_targets(r: &StudyResult) {
         "{}: tuned settling {t_tuned:.3} s vs uncontrolled {t_none:.3} s",
         r.scenario
     );
-    let sine = summary(r, "sine", "tuned_pid");
+    let sine = summary(r, "sine", ControllerId::TunedPid);
     let reduction = sine
         .reduction
         .expect("compared with no control")
@@ -76,7 +80,7 @@ fn assert_targets(r: &StudyResult) {
     let tuned_loop = r
         .closed_loop
         .iter()
-        .find(|l| l.controller == "tuned_pid")
+        .find(|l| l.controller == ControllerId::TunedPid)
         .expect("the tuned PID's loop");
     let s = &tuned_loop.summary;
     assert!(s.stable, "{}: {s:?}", r.scenario);
@@ -103,7 +107,10 @@ fn assert_targets(r: &StudyResult) {
             m.closed_damping_ratio
         );
     }
-    let (noise_none, noise_tuned) = (summary(r, "noise", "none"), summary(r, "noise", "tuned_pid"));
+    let (noise_none, noise_tuned) = (
+        summary(r, "noise", ControllerId::None),
+        summary(r, "noise", ControllerId::TunedPid),
+    );
     assert!(
         noise_tuned.residual_amplitude_m <= noise_none.residual_amplitude_m,
         "{}: noise residual tuned {} vs none {} m",
@@ -125,7 +132,7 @@ fn assert_opposite_sign_mode_gains_damping(r: &StudyResult, frequency_hz: f64) {
     let tuned_loop = r
         .closed_loop
         .iter()
-        .find(|l| l.controller == "tuned_pid")
+        .find(|l| l.controller == ControllerId::TunedPid)
         .expect("the tuned PID's loop");
     let m = tuned_loop
         .summary

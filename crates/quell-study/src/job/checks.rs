@@ -8,7 +8,7 @@
 //! 10 %. The GA's tuned-versus-initial objective is a note (elitism guarantees it). A missed
 //! target gets a note with the numbers that explain it (control authority, window).
 
-use super::result::{Authority, Check, Confirmation, ControllerLoop, TestSummary};
+use super::result::{Authority, Check, Confirmation, ControllerId, ControllerLoop, TestSummary};
 use quell_rig::tuning::{GaResult, LoopLimits};
 
 /// Largest tuned/uncontrolled settling ratio \[1\].
@@ -18,10 +18,10 @@ pub const SINE_REDUCTION_TARGET_PERCENT: f64 = 60.0;
 /// Largest reduced-versus-full settling difference [%].
 pub const MODEL_AGREEMENT_TARGET_PERCENT: f64 = 10.0;
 
-fn find<'a>(tests: &'a [TestSummary], index: usize, controller: &str) -> Option<&'a TestSummary> {
+fn find<'a>(tests: &'a [TestSummary], index: usize, controller: &ControllerId) -> Option<&'a TestSummary> {
     tests
         .iter()
-        .find(|s| s.test_index == index && s.controller == controller)
+        .find(|s| s.test_index == index && s.controller == *controller)
 }
 
 /// The checks and the notes on missed ones.
@@ -41,7 +41,10 @@ pub(crate) fn checks(
         v
     };
     for &(i, kind) in &indices {
-        let (Some(none), Some(tuned)) = (find(tests, i, "none"), find(tests, i, "tuned_pid")) else {
+        let (Some(none), Some(tuned)) = (
+            find(tests, i, &ControllerId::None),
+            find(tests, i, &ControllerId::TunedPid),
+        ) else {
             continue;
         };
         match kind {
@@ -75,7 +78,7 @@ pub(crate) fn checks(
             format!("outside in: {}", outside.join(", "))
         },
     });
-    if let Some(l) = loops.iter().find(|l| l.controller == "tuned_pid") {
+    if let Some(l) = loops.iter().find(|l| l.controller == ControllerId::TunedPid) {
         checks.push(loop_check(l, limits));
         checks.push(damping_check(l, limits));
     }

@@ -30,8 +30,8 @@ pub use live::{StudyRig, study_rig};
 pub use plants::{DAMPED_MODES, MAX_DAMPING_RATE_PER_STEP};
 pub use progress::{Progress, ProgressFn, Stage};
 pub use result::{
-    Authority, Check, Confirmation, ControllerLoop, Controllers, ModeShape, NamedController, PanelGrid,
-    PatchOutline, RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
+    Authority, Check, Confirmation, ControllerId, ControllerLoop, Controllers, ModeShape, NamedController,
+    PanelGrid, PatchOutline, RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
 };
 pub use settings::JobConfig;
 
@@ -182,11 +182,14 @@ pub fn run_study(
             initial_phase_margin_deg: initial.phase_margin_deg,
             loop_static_gain_mm_per_v,
             tuned_pid,
-            extra: controllers[3..]
+            extra: controllers
                 .iter()
-                .map(|(name, spec)| NamedController {
-                    name: name.clone(),
-                    spec: *spec,
+                .filter_map(|(id, spec)| match id {
+                    ControllerId::Extra(name) => Some(NamedController {
+                        name: name.clone(),
+                        spec: *spec,
+                    }),
+                    _ => None,
                 })
                 .collect(),
         },
@@ -293,15 +296,19 @@ fn modal_coupling(
 
 /// No control, the initial PID, the tuned PID (with the scenario's roll-off, if any), then the
 /// scenario's laws.
-fn controller_list(settings: &Settings, initial: PidSpec, tuned: PidSpec) -> Vec<(String, ControllerSpec)> {
+fn controller_list(
+    settings: &Settings,
+    initial: PidSpec,
+    tuned: PidSpec,
+) -> Vec<(ControllerId, ControllerSpec)> {
     let mut list = vec![
-        ("none".to_owned(), ControllerSpec::None),
-        ("initial_pid".to_owned(), ControllerSpec::Pid(initial)),
-        ("tuned_pid".to_owned(), ControllerSpec::Pid(tuned)),
+        (ControllerId::None, ControllerSpec::None),
+        (ControllerId::InitialPid, ControllerSpec::Pid(initial)),
+        (ControllerId::TunedPid, ControllerSpec::Pid(tuned)),
     ];
     list.extend(settings.extra.iter().map(|(name, law)| {
         (
-            name.clone(),
+            ControllerId::Extra(name.clone()),
             settings::extra_spec(law, settings.exciter_frequency_hz, initial.filter_n_rad_s),
         )
     }));
@@ -331,14 +338,14 @@ fn closed_loops(
     model: &RigModel,
     rig: &quell_rig::rig::RigConfig,
     laser_probe: &str,
-    controllers: &[(String, ControllerSpec)],
+    controllers: &[(ControllerId, ControllerSpec)],
 ) -> Result<Vec<ControllerLoop>, JobError> {
     let (plant, _) = model.reduced.plant_model(laser_probe)?;
     let mut loops = Vec::new();
-    for (name, spec) in controllers {
+    for (id, spec) in controllers {
         if let Some(summary) = analyze_controller(rig, &plant, spec)? {
             loops.push(ControllerLoop {
-                controller: name.clone(),
+                controller: id.clone(),
                 summary,
             });
         }

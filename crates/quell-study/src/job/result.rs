@@ -2,7 +2,9 @@
 //! [`StudyResult`] (time series and figure data are skipped there; the report writer takes
 //! them from the fields marked "not in the summary").
 
-use serde::Serialize;
+use std::fmt;
+
+use serde::{Serialize, Serializer};
 
 use crate::placement::PanelDensity;
 use quell_rig::protocol::{Comparison, Spectra, TestKind, TestMetrics, TestRecord};
@@ -59,11 +61,51 @@ pub struct StudyResult {
     pub runs: Vec<Run>,
 }
 
+/// Which controller of the study's list a test, a loop or a run belongs to: no control, the
+/// initial PID, the tuned PID (the runs every study makes) or one of the scenario's extra
+/// laws. Serialized (and displayed) as its name, `none`, `initial_pid`, `tuned_pid` or the
+/// extra law's own name (the scenario reserves the first three for the study).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum ControllerId {
+    /// No control (`none`).
+    None,
+    /// The initial PID from the identified H(s) (`initial_pid`).
+    InitialPid,
+    /// The GA-tuned PID (`tuned_pid`).
+    TunedPid,
+    /// A `[[controllers]]` law of the scenario, by its name.
+    Extra(String),
+}
+
+impl ControllerId {
+    /// The name in `summary.json`, the CSV file names and the scenario.
+    pub fn name(&self) -> &str {
+        match self {
+            Self::None => "none",
+            Self::InitialPid => "initial_pid",
+            Self::TunedPid => "tuned_pid",
+            Self::Extra(name) => name,
+        }
+    }
+}
+
+impl fmt::Display for ControllerId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for ControllerId {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
 /// One controller's closed loop on the rig's reduced plant.
 #[derive(Debug, Clone, Serialize)]
 pub struct ControllerLoop {
-    /// The controller's name (as in [`TestSummary::controller`]).
-    pub controller: String,
+    /// The controller (as in [`TestSummary::controller`]).
+    pub controller: ControllerId,
     /// Stability, margins and the damping of every mode before and after closing the loop.
     #[serde(flatten)]
     pub summary: LoopSummary,
@@ -158,8 +200,8 @@ pub struct TestSummary {
     pub test: &'static str,
     /// Index of the test in the protocol.
     pub test_index: usize,
-    /// `none`, `initial_pid`, `tuned_pid` or an extra law's name.
-    pub controller: String,
+    /// The controller (`none`, `initial_pid`, `tuned_pid` or an extra law's name).
+    pub controller: ControllerId,
     /// Free test: settling time from the release \[s\] (`None`: not settled in the record).
     pub settling_time_s: Option<f64>,
     /// Residual amplitude over the last window, mean of the peak envelope \[m\].
@@ -239,8 +281,8 @@ pub struct Timing {
 pub struct Run {
     /// Index of the test.
     pub test_index: usize,
-    /// Controller name.
-    pub controller: String,
+    /// The controller.
+    pub controller: ControllerId,
     /// The time series.
     pub record: TestRecord,
     /// FFT and PSD of the analysed segment.
@@ -286,4 +328,25 @@ pub struct PatchOutline {
     pub panel: usize,
     /// Active-area corners in panel coordinates \[m\].
     pub polygon_m: Vec<[f64; 2]>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ControllerId;
+
+    #[test]
+    fn the_studys_own_controller_names_are_the_ones_the_scenario_reserves() {
+        // quell-scenario refuses an extra law named like a run every study makes
+        // (`ControlLaw::RESERVED`); the names here must be exactly those, or an extra law could
+        // take the name of one of them in summary.json.
+        let own = [
+            ControllerId::None,
+            ControllerId::InitialPid,
+            ControllerId::TunedPid,
+        ];
+        let names: Vec<&str> = own.iter().map(ControllerId::name).collect();
+        assert_eq!(names, quell_scenario::ControlLaw::RESERVED);
+        assert_eq!(ControllerId::Extra("ppf_1".into()).to_string(), "ppf_1");
+        assert_eq!(serde_json::to_value(ControllerId::TunedPid).unwrap(), "tuned_pid");
+    }
 }

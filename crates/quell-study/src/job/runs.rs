@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::JobError;
 use super::progress::{Progress, ProgressFn, Stage};
-use super::result::{Run, TestSummary};
+use super::result::{ControllerId, Run, TestSummary};
 use quell_rig::plant::StateSpacePlant;
 use quell_rig::protocol::{MetricsConfig, TestKind, TestRecord, compare, evaluate, run_test, spectra};
 use quell_rig::rig::{ControllerSpec, Rig, RigConfig};
@@ -26,7 +26,7 @@ pub(crate) struct PatchRatings {
 pub(crate) fn run_matrix(
     rig: &Rig<StateSpacePlant>,
     tests: &[TestKind],
-    controllers: &[(String, ControllerSpec)],
+    controllers: &[(ControllerId, ControllerSpec)],
     ratings: &PatchRatings,
     progress: ProgressFn<'_>,
 ) -> Result<(Vec<TestSummary>, Vec<Run>), JobError> {
@@ -39,11 +39,11 @@ pub(crate) fn run_matrix(
     let outcomes: Vec<Result<(TestSummary, Run), JobError>> = jobs
         .par_iter()
         .map(|&(t, c)| {
-            let (name, spec) = &controllers[c];
+            let (id, spec) = &controllers[c];
             let mut rig = rig.clone();
             let mut controller = spec.build(rig.sample_time_s())?;
             let record = run_test(&mut rig, &tests[t], controller.as_deref_mut())?;
-            let summary = summarise(&record, t, name, rig.config(), ratings, &config)?;
+            let summary = summarise(&record, t, id, rig.config(), ratings, &config)?;
             let spectra = spectra(&record, &config)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(Progress {
@@ -55,7 +55,7 @@ pub(crate) fn run_matrix(
                 summary,
                 Run {
                     test_index: t,
-                    controller: name.clone(),
+                    controller: id.clone(),
                     record,
                     spectra,
                 },
@@ -78,7 +78,7 @@ pub(crate) fn run_matrix(
 pub(crate) fn summarise(
     record: &TestRecord,
     test_index: usize,
-    controller: &str,
+    controller: &ControllerId,
     rig: &RigConfig,
     ratings: &PatchRatings,
     config: &MetricsConfig,
@@ -100,7 +100,7 @@ pub(crate) fn summarise(
     Ok(TestSummary {
         test: record.test.name(),
         test_index,
-        controller: controller.to_owned(),
+        controller: controller.clone(),
         settling_time_s: metrics.settling.as_ref().and_then(|s| s.time_s),
         residual_amplitude_m: 1e-3 * metrics.residual.envelope_mean_mm,
         residual_rms_amplitude_m: 1e-3 * metrics.residual.rms_sqrt2_mm,
@@ -122,10 +122,13 @@ pub(crate) fn summarise(
 fn add_reductions(summaries: &mut [TestSummary]) -> Result<(), JobError> {
     let baselines: Vec<(usize, quell_rig::protocol::TestMetrics)> = summaries
         .iter()
-        .filter(|s| s.controller == "none")
+        .filter(|s| s.controller == ControllerId::None)
         .map(|s| (s.test_index, s.metrics.clone()))
         .collect();
-    for s in summaries.iter_mut().filter(|s| s.controller != "none") {
+    for s in summaries
+        .iter_mut()
+        .filter(|s| s.controller != ControllerId::None)
+    {
         if let Some((_, base)) = baselines.iter().find(|(t, _)| *t == s.test_index) {
             s.reduction = Some(compare(base, &s.metrics)?);
         }

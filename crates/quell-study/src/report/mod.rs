@@ -19,7 +19,7 @@ pub use names::Labels;
 
 use std::time::Instant;
 
-use crate::job::{JobConfig, StudyResult};
+use crate::job::{ControllerId, JobConfig, StudyResult};
 use quell_report::{Figure, OutputFolder, ReportError};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -69,12 +69,12 @@ impl Fig {
 }
 
 /// "no control", "initial PID", "tuned PID", or an extra law's own name.
-pub fn controller_title(name: &str) -> String {
-    match name {
-        "none" => "no control".to_owned(),
-        "initial_pid" => "initial PID".to_owned(),
-        "tuned_pid" => "tuned PID".to_owned(),
-        other => other.to_owned(),
+pub fn controller_title(id: &ControllerId) -> String {
+    match id {
+        ControllerId::None => "no control".to_owned(),
+        ControllerId::InitialPid => "initial PID".to_owned(),
+        ControllerId::TunedPid => "tuned PID".to_owned(),
+        ControllerId::Extra(name) => name.clone(),
     }
 }
 

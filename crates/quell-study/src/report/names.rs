@@ -2,22 +2,22 @@
 //! and protocol index (`free0`, `free2`) when a kind repeats; controller names reduced to
 //! letters, digits, `_` and `-` (made unique), so `free_tuned_pid.csv`.
 
-use crate::job::StudyResult;
+use crate::job::{ControllerId, StudyResult};
 
 /// Labels by test index and by controller (in first-seen order).
 #[derive(Debug, Clone)]
 pub struct Labels {
     /// `(test_index, kind, label)` in protocol order.
     pub tests: Vec<(usize, &'static str, String)>,
-    /// `(controller name, file label)` in the order of the test matrix.
-    pub controllers: Vec<(String, String)>,
+    /// `(controller, file label)` in the order of the test matrix.
+    pub controllers: Vec<(ControllerId, String)>,
 }
 
 impl Labels {
     /// The labels of `r`'s test matrix.
     pub fn of(r: &StudyResult) -> Self {
         let mut kinds: Vec<(usize, &'static str)> = Vec::new();
-        let mut controllers: Vec<String> = Vec::new();
+        let mut controllers: Vec<ControllerId> = Vec::new();
         for t in &r.tests {
             if !kinds.iter().any(|(i, _)| *i == t.test_index) {
                 kinds.push((t.test_index, t.test));
@@ -41,8 +41,8 @@ impl Labels {
         let mut used: Vec<String> = Vec::new();
         let controllers = controllers
             .into_iter()
-            .map(|name| {
-                let base = sanitise(&name);
+            .map(|id| {
+                let base = sanitise(id.name());
                 let mut label = base.clone();
                 let mut k = 2;
                 while used.contains(&label) {
@@ -50,7 +50,7 @@ impl Labels {
                     k += 1;
                 }
                 used.push(label.clone());
-                (name, label)
+                (id, label)
             })
             .collect();
         Self { tests, controllers }
@@ -64,11 +64,11 @@ impl Labels {
             .map_or("test", |(_, _, l)| l.as_str())
     }
 
-    /// The file label of controller `name`.
-    pub fn controller(&self, name: &str) -> &str {
+    /// The file label of controller `id`.
+    pub fn controller(&self, id: &ControllerId) -> &str {
         self.controllers
             .iter()
-            .find(|(n, _)| n == name)
+            .find(|(n, _)| n == id)
             .map_or("controller", |(_, l)| l.as_str())
     }
 }

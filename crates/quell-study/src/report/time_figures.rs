@@ -3,7 +3,7 @@
 //! Welch PSD on log axes up to a few times the first frequency; and the residual amplitudes of
 //! every test and controller as bars.
 
-use crate::job::{Run, StudyResult};
+use crate::job::{ControllerId, Run, StudyResult};
 use quell_report::{BarFigure, BarSeries, LineFigure, Series, SeriesColor, SeriesStyle};
 use quell_rig::protocol::TestKind;
 
@@ -43,12 +43,8 @@ pub fn figures(r: &StudyResult, labels: &Labels) -> Vec<Fig> {
     figs
 }
 
-fn controller_position(labels: &Labels, name: &str) -> usize {
-    labels
-        .controllers
-        .iter()
-        .position(|(n, _)| n == name)
-        .unwrap_or(0)
+fn controller_position(labels: &Labels, id: &ControllerId) -> usize {
+    labels.controllers.iter().position(|(n, _)| n == id).unwrap_or(0)
 }
 
 /// The colour of controller `position`: no control in grey, then the palette.
@@ -116,7 +112,7 @@ fn control(label: &str, what: &str, runs: &[(usize, &Run)]) -> Option<Fig> {
         "Time (s)",
         "Voltage about the bias (V)",
     );
-    for &(k, run) in runs.iter().filter(|(_, r)| r.controller != "none") {
+    for &(k, run) in runs.iter().filter(|(_, r)| r.controller != ControllerId::None) {
         fig.series.push(
             Series::new(
                 controller_title(&run.controller),
@@ -207,18 +203,18 @@ fn residual_bars(r: &StudyResult, labels: &Labels) -> Option<Fig> {
         .controllers
         .iter()
         .enumerate()
-        .map(|(k, (name, _))| {
+        .map(|(k, (id, _))| {
             let values = labels
                 .tests
                 .iter()
                 .map(|(i, _, _)| {
                     r.tests
                         .iter()
-                        .find(|t| t.test_index == *i && &t.controller == name)
+                        .find(|t| t.test_index == *i && &t.controller == id)
                         .map_or(0.0, |t| 1e3 * t.residual_amplitude_m)
                 })
                 .collect();
-            BarSeries::new(controller_title(name), values).with_color(style(k).color)
+            BarSeries::new(controller_title(id), values).with_color(style(k).color)
         })
         .collect();
     if categories.is_empty() || series.is_empty() {

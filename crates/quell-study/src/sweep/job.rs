@@ -8,7 +8,7 @@ use quell_scenario::{InitialCondition as ScenarioInitial, Scenario};
 
 use crate::analysis::{solve_modes, solve_statics};
 use crate::build::build_model;
-use crate::job::{JobConfig, run_study};
+use crate::job::{ControllerId, JobConfig, run_study};
 use crate::simulate::{InitialCondition, SimulationSettings, simulate};
 
 /// The job each case runs.
@@ -153,7 +153,7 @@ fn run_figures(scenario: &Scenario, config: &JobConfig) -> Result<Vec<Option<f64
         input: e.is_input(),
         message: e.to_string(),
     })?;
-    let settling = |controller: &str| {
+    let settling = |controller: ControllerId| {
         result
             .tests
             .iter()
@@ -168,8 +168,8 @@ fn run_figures(scenario: &Scenario, config: &JobConfig) -> Result<Vec<Option<f64
         Some(gains.kp),
         Some(gains.ki),
         Some(gains.kd),
-        settling("none"),
-        settling("tuned_pid"),
+        settling(ControllerId::None),
+        settling(ControllerId::TunedPid),
         Some(result.checks.iter().filter(|c| !c.passed).count() as f64),
     ])
 }

@@ -11,6 +11,7 @@ use quell_report::{Cell, Report, Section, Table};
 
 use super::run::{Finished, Overrides, checks_outcome, execute};
 use crate::exit::{Failure, Outcome};
+use quell_study::job::ControllerId;
 use quell_study::report::controller_title;
 
 /// The boards of the demo, in order.
@@ -69,7 +70,7 @@ pub fn run(args: Args) -> Outcome {
 fn headline(s: &Finished) -> String {
     let r = &s.result;
     let passed = r.checks.iter().filter(|c| c.passed).count();
-    let free = |c: &str| {
+    let free = |c: ControllerId| {
         r.tests
             .iter()
             .find(|t| t.test == "free" && t.controller == c)
@@ -81,8 +82,8 @@ fn headline(s: &Finished) -> String {
         r.scenario,
         r.modes_hz.first().copied().unwrap_or(f64::NAN),
         r.identified.damping_ratio,
-        free("none"),
-        free("tuned_pid"),
+        free(ControllerId::None),
+        free(ControllerId::TunedPid),
         r.checks.len()
     )
 }
@@ -106,13 +107,13 @@ fn write_index(out: &Path, studies: &[Finished]) -> Result<PathBuf, Failure> {
     );
     for s in studies {
         let r = &s.result;
-        let settling = |c: &str| {
+        let settling = |c: ControllerId| {
             r.tests
                 .iter()
                 .find(|t| t.test == "free" && t.controller == c)
                 .map_or(Cell::Empty, |t| {
                     t.settling_time_s.map_or_else(
-                        || Cell::text(format!("not settled ({})", controller_title(c))),
+                        || Cell::text(format!("not settled ({})", controller_title(&c))),
                         |v| Cell::number(v, "s", 4),
                     )
                 })
@@ -122,8 +123,8 @@ fn write_index(out: &Path, studies: &[Finished]) -> Result<PathBuf, Failure> {
             Cell::link(&r.scenario, format!("{}/report.html", r.scenario)),
             Cell::number(r.modes_hz.first().copied().unwrap_or(f64::NAN), "Hz", 5),
             Cell::number(r.identified.damping_ratio, "", 4),
-            settling("none"),
-            settling("tuned_pid"),
+            settling(ControllerId::None),
+            settling(ControllerId::TunedPid),
             Cell::text(format!("{passed} of {}", r.checks.len())),
             Cell::number(s.wall_s, "s", 3),
         ]);
