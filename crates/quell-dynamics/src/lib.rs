@@ -2,6 +2,7 @@
 //! load stepping, the implicit index-3 DAE integrator, modal analysis and linearisation to a
 //! reduced state-space model. Knows nothing of ANCF, piezo layers or control.
 
+mod dense_lu;
 pub mod error;
 mod forward;
 pub mod integrator;
@@ -11,6 +12,7 @@ pub mod modal_damping;
 pub mod newton;
 pub mod rayleigh;
 pub mod reduce;
+mod saddle;
 pub mod sparse;
 pub mod statics;
 pub mod system;

@@ -194,7 +194,8 @@ fn tied_masses_behave_as_one_merged_mass() {
         let r = solve(&stiffness, &mass, Some(&g), 10, method);
         assert_omegas(&r, &exact, 1e-9, &format!("{method:?}"));
         if method == ModalMethod::Lanczos {
-            assert_eq!(r.diagnostics.path, ModalPath::LanczosLu);
+            // K − σM is definite: its Cholesky factor with the Schur complement of the tie.
+            assert_eq!(r.diagnostics.path, ModalPath::LanczosCholesky);
         }
         for mode in &r.modes {
             assert!(

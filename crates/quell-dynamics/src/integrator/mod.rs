@@ -38,7 +38,6 @@
 
 mod low_rank;
 mod params;
-mod saddle;
 mod solve;
 mod state;
 

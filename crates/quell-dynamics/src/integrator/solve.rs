@@ -4,11 +4,11 @@
 
 use super::low_rank::LowRankCorrection;
 use super::params::AlphaParameters;
-use super::saddle::SaddlePointSolver;
 use super::state::{DynamicState, check};
 use super::{JacobianUpdate, StepNewtonConfig};
 use crate::error::{DynamicsError, Result};
 use crate::linsolve::SparseLu;
+use crate::saddle::SaddlePointSolver;
 use crate::sparse::SparseMatrix;
 use crate::sparse::{add_scaled, mul_add, mul_transpose_add, norm2, saddle_point, same_pattern};
 use crate::system::{MatrixWeights, MechanicalSystem};
@@ -46,7 +46,7 @@ impl StepSolver {
         Self {
             config,
             carry_limit: carry_limit(rho_inf),
-            solver: SaddlePointSolver::new(),
+            solver: SaddlePointSolver::iteration_matrix(),
             factor_h: None,
             carried_eta: None,
             projection: velocity_projection.then(VelocityProjection::default),

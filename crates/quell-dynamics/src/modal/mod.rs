@@ -13,8 +13,9 @@
 //!   `[K − σM, Φ_qᵀ; Φ_q, 0] [x; μ] = [M v; 0]`. T is self-adjoint in the M inner product and
 //!   its largest eigenvalues θ = 1/(ω² − σ) belong to the lowest ω². The small negative shift
 //!   σ makes `K − σM` definite when K is only semi-definite (rigid-body and free-hinge modes
-//!   with ω = 0 are found). Unconstrained: sparse Cholesky of K − σM (LU if that fails);
-//!   constrained: sparse LU of the saddle-point matrix. Converged when the Ritz residual is
+//!   with ω = 0 are found). Sparse Cholesky of K − σM (LU if that fails); with constraints,
+//!   the Schur complement Φ_q (K − σM)⁻¹ Φ_qᵀ of that factor (`crate::saddle`; the LU of the
+//!   whole saddle-point matrix if it is singular). Converged when the Ritz residual is
 //!   below `tolerance` relative to θ, or at the round-off level of the computed operator on
 //!   the scale of its spectrum; converged pairs are locked.
 //!
@@ -132,9 +133,11 @@ pub struct Mode {
 pub enum ModalPath {
     /// Dense generalized symmetric eigen-decomposition.
     Dense,
-    /// Shift-invert block Lanczos with a Cholesky factor of K − σM.
+    /// Shift-invert block Lanczos with a Cholesky factor of K − σM (and the Schur complement
+    /// of the constraints, if any).
     LanczosCholesky,
-    /// Shift-invert block Lanczos with an LU factor (saddle-point or indefinite K − σM).
+    /// Shift-invert block Lanczos with an LU factor (indefinite K − σM, or a singular Schur
+    /// complement).
     LanczosLu,
 }
 

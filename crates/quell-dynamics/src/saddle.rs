@@ -1,5 +1,6 @@
-//! The solver of the iteration matrix `[A Gᵀ; G 0]` (A the n × n mass/tangent block, G = Φ_q
-//! the m × n constraint Jacobian) by the Schur complement of A: A is factorized alone (sparse
+//! The solver of a saddle-point matrix `[A Gᵀ; G 0]` (A n × n: the generalized-α iteration
+//! matrix's mass/tangent block, or the modal analysis' shifted stiffness K − σM; G = Φ_q the
+//! m × n constraint Jacobian) by the Schur complement of A: A is factorized alone (sparse
 //! Cholesky while it is symmetric positive definite, as on every unconstrained step), and with
 //! Y = A⁻¹Gᵀ (m solves with the new factor) and S = G Y (m × m, dense LU),
 //!
@@ -13,7 +14,7 @@
 //! is singular (A singular on its own, e.g. a zero mass block), the whole saddle-point matrix is
 //! factorized by LU as before.
 
-use super::low_rank::{lu_in_place, lu_solve};
+use crate::dense_lu::{lu_in_place, lu_solve};
 use crate::error::{DynamicsError, Result};
 use crate::linsolve::SparseSolver;
 use crate::sparse::{SparseMatrix, column, first_non_finite, mul_add, saddle_point};
@@ -40,27 +41,39 @@ enum Path {
     Whole,
 }
 
-/// Factorization of the generalized-α iteration matrix `[A Gᵀ; G 0]` (module docs).
+/// Factorization of a saddle-point matrix `[A Gᵀ; G 0]` (module docs).
 #[derive(Debug)]
-pub(super) struct SaddlePointSolver {
+pub(crate) struct SaddlePointSolver {
     block: SparseSolver,
     whole: SparseSolver,
     schur: Schur,
     path: Option<Path>,
+    /// The whole matrix's name in error messages.
+    name: &'static str,
 }
 
 impl SaddlePointSolver {
-    pub(super) fn new() -> Self {
+    /// The solver of the generalized-α iteration matrix.
+    pub(crate) fn iteration_matrix() -> Self {
+        Self::named(
+            "generalized-α iteration matrix (mass/tangent block)",
+            "generalized-α iteration matrix",
+        )
+    }
+
+    /// A solver whose block A and whole matrix are called `block` and `whole` in error messages.
+    pub(crate) fn named(block: &'static str, whole: &'static str) -> Self {
         Self {
-            block: SparseSolver::new("generalized-α iteration matrix (mass/tangent block)"),
-            whole: SparseSolver::new("generalized-α iteration matrix"),
+            block: SparseSolver::new(block),
+            whole: SparseSolver::new(whole),
             schur: Schur::default(),
             path: None,
+            name: whole,
         }
     }
 
     /// Factorizes `[a gᵀ; g 0]` (just `a` without `g`).
-    pub(super) fn factorize(&mut self, a: &SparseMatrix, g: Option<&SparseMatrix>) -> Result<()> {
+    pub(crate) fn factorize(&mut self, a: &SparseMatrix, g: Option<&SparseMatrix>) -> Result<()> {
         self.path = None;
         let Some(g) = g.filter(|g| g.nrows() > 0) else {
             self.schur.g = None;
@@ -102,7 +115,7 @@ impl SaddlePointSolver {
         s.pivots = lu_in_place(&mut s.lu, m);
         if let Some(index) = (0..m).find(|&i| !(s.lu[i * m + i].is_finite() && s.lu[i * m + i] != 0.0)) {
             return Err(DynamicsError::SingularMatrix {
-                matrix: "Schur complement G A⁻¹ Gᵀ of the iteration matrix",
+                matrix: "Schur complement G A⁻¹ Gᵀ of the saddle-point matrix",
                 index,
             });
         }
@@ -111,43 +124,74 @@ impl SaddlePointSolver {
     }
 
     /// Whether a numeric factorization is available.
-    pub(super) fn is_factorized(&self) -> bool {
+    pub(crate) fn is_factorized(&self) -> bool {
         self.path.is_some()
     }
 
-    /// Solves the iteration system in place (`rhs` = [r; c] of length n + m on entry, [x; μ]
-    /// on exit).
-    pub(super) fn solve_in_place(&self, rhs: &mut [f64]) -> Result<()> {
+    /// Whether the solves go through a Cholesky factor of A (with the Schur complement of the
+    /// constraints, if any), not an LU.
+    pub(crate) fn is_cholesky(&self) -> bool {
+        self.path == Some(Path::Schur) && self.block.is_cholesky()
+    }
+
+    /// Solves the saddle-point system in place (`rhs` = [r; c] of length n + m on entry,
+    /// [x; μ] on exit).
+    pub(crate) fn solve_in_place(&self, rhs: &mut [f64]) -> Result<()> {
+        let rows = rhs.len();
+        self.solve_columns_in_place(MatMut::from_column_major_slice_mut(rhs, rows, 1))
+    }
+
+    /// Solves the saddle-point system in place for every column of `rhs` ((n + m) × k).
+    pub(crate) fn solve_columns_in_place(&self, mut rhs: MatMut<'_, f64>) -> Result<()> {
         match self.path.expect("solve before factorize") {
-            Path::Whole => self.whole.solve_in_place(rhs),
+            Path::Whole => self.whole.solve_columns_in_place(rhs),
             Path::Schur => {
                 let Some(g) = &self.schur.g else {
-                    return self.block.solve_in_place(rhs);
+                    return self.block.solve_columns_in_place(rhs);
                 };
-                let s = &self.schur;
                 let (n, m) = (g.ncols(), g.nrows());
-                let (x, c) = rhs.split_at_mut(n);
-                self.block.solve_in_place(x)?;
-                // μ = S⁻¹ (G x₀ − c), written into the multiplier part of rhs.
-                let mut mu = vec![0.0; m];
-                mul_add(g, x, 1.0, &mut mu);
-                mu.iter_mut().zip(c.iter()).for_each(|(u, ci)| *u -= ci);
-                lu_solve(&s.lu, &s.pivots, m, &mut mu);
-                for (k, &u) in mu.iter().enumerate() {
-                    x.iter_mut()
-                        .zip(&s.y[k * n..(k + 1) * n])
-                        .for_each(|(xi, yi)| *xi -= u * yi);
+                self.block
+                    .solve_columns_in_place(rhs.as_mut().subrows_mut(0, n))?;
+                let mut column = vec![0.0; n + m];
+                for j in 0..rhs.ncols() {
+                    column
+                        .iter_mut()
+                        .zip(rhs.as_ref().col(j).iter())
+                        .for_each(|(o, v)| *o = *v);
+                    self.correct(g, &mut column);
+                    if let Some(index) = first_non_finite(&column) {
+                        return Err(DynamicsError::SingularMatrix {
+                            matrix: self.name,
+                            index,
+                        });
+                    }
+                    rhs.as_mut()
+                        .col_mut(j)
+                        .iter_mut()
+                        .zip(&column)
+                        .for_each(|(o, v)| *o = *v);
                 }
-                c.copy_from_slice(&mu);
-                match first_non_finite(rhs) {
-                    Some(index) => Err(DynamicsError::SingularMatrix {
-                        matrix: "generalized-α iteration matrix",
-                        index,
-                    }),
-                    None => Ok(()),
-                }
+                Ok(())
             }
         }
+    }
+
+    /// [x₀; c] → [x; μ] for one column whose x-part already holds x₀ = A⁻¹ r (module docs).
+    fn correct(&self, g: &SparseMatrix, column: &mut [f64]) {
+        let s = &self.schur;
+        let (n, m) = (g.ncols(), g.nrows());
+        let (x, c) = column.split_at_mut(n);
+        // μ = S⁻¹ (G x₀ − c), written into the multiplier part.
+        let mut mu = vec![0.0; m];
+        mul_add(g, x, 1.0, &mut mu);
+        mu.iter_mut().zip(c.iter()).for_each(|(u, ci)| *u -= ci);
+        lu_solve(&s.lu, &s.pivots, m, &mut mu);
+        for (k, &u) in mu.iter().enumerate() {
+            x.iter_mut()
+                .zip(&s.y[k * n..(k + 1) * n])
+                .for_each(|(xi, yi)| *xi -= u * yi);
+        }
+        c.copy_from_slice(&mu);
     }
 }
 
@@ -177,7 +221,7 @@ mod tests {
         let n = 12;
         let (a, g) = system(n);
         let whole = saddle_point(&a, &g);
-        let mut solver = SaddlePointSolver::new();
+        let mut solver = SaddlePointSolver::iteration_matrix();
         solver.factorize(&a, Some(&g)).unwrap();
         assert_eq!(solver.path, Some(Path::Schur));
         assert!(solver.block.is_cholesky());
@@ -195,13 +239,39 @@ mod tests {
         }
     }
 
+    /// Reference: the residual of `[A Gᵀ; G 0] X − B` for three right-hand sides at once,
+    /// zero to round-off, and each column equal to its single-column solve.
+    #[test]
+    fn several_columns_are_solved_as_each_alone() {
+        let n = 12;
+        let (a, g) = system(n);
+        let whole = saddle_point(&a, &g);
+        let mut solver = SaddlePointSolver::named("A", "[A Gᵀ; G 0]");
+        solver.factorize(&a, Some(&g)).unwrap();
+        assert!(solver.is_cholesky());
+        let b: Vec<f64> = (0..3 * (n + 2)).map(|i| (i as f64 * 0.37).cos()).collect();
+        let mut x = b.clone();
+        solver
+            .solve_columns_in_place(MatMut::from_column_major_slice_mut(&mut x, n + 2, 3))
+            .unwrap();
+        for c in 0..3 {
+            let column = &x[c * (n + 2)..(c + 1) * (n + 2)];
+            for (r, bi) in mul(&whole, column).iter().zip(&b[c * (n + 2)..]) {
+                assert!((r - bi).abs() < 1e-13, "column {c}: {r} vs {bi}");
+            }
+            let mut alone = b[c * (n + 2)..(c + 1) * (n + 2)].to_vec();
+            solver.solve_in_place(&mut alone).unwrap();
+            assert_eq!(alone, column, "column {c}");
+        }
+    }
+
     /// A singular A (a zero row and column, as a massless coordinate held only by the
     /// constraints) cannot be factorized alone: the whole saddle-point matrix is, by LU.
     #[test]
     fn singular_block_falls_back_to_the_whole_matrix() {
         let a = from_triplets(2, 2, &[(0, 0, 2.0)]);
         let g = from_triplets(1, 2, &[(0, 1, 1.0)]);
-        let mut solver = SaddlePointSolver::new();
+        let mut solver = SaddlePointSolver::iteration_matrix();
         solver.factorize(&a, Some(&g)).unwrap();
         assert_eq!(solver.path, Some(Path::Whole));
         let mut x = vec![2.0, 0.0, 3.0];
