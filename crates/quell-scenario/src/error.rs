@@ -122,7 +122,7 @@ pub enum Problem {
     /// A name not in a closed list (edge, support kind, load kind).
     UnknownChoice {
         /// The accepted spellings.
-        expected: &'static [&'static str],
+        expected: Vec<&'static str>,
     },
     /// A reference to a material that does not exist.
     UnknownMaterial {

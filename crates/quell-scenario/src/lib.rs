@@ -283,10 +283,9 @@ pub use model::{
     TestSetting, TuningSettings,
 };
 pub use model::{
-    Analysis, CatalogOverrides, CatalogPatch, CustomPatch, Damping, Edge, Elasticity, InitialCondition,
-    Joint, JointKind, JointPoint, Load, LoadKind, Material, Panel, Patch, PatchElectrode, PatchKind,
-    PatchRole, PatchSide, Probe, RayleighSplit, Scenario, Simulation, Support, SupportKind, TimeFunction,
-    VoltageLoad,
+    Analysis, CatalogOverrides, CustomPatch, Damping, Edge, Elasticity, InitialCondition, Joint, JointKind,
+    JointPoint, Load, LoadKind, Material, Panel, Patch, PatchElectrode, PatchKind, Probe, RayleighSplit,
+    Role, Scenario, Side, Simulation, Support, SupportKind, TimeFunction, VoltageLoad,
 };
 pub use overrides::value_from_text;
 /// A TOML value, as set at a key path by [`Scenario::with_values`].

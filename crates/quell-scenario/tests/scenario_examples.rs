@@ -222,8 +222,17 @@ fn every_optional_key_parses() {
     assert_eq!(wall.origin_m, [1.0, 0.0, 0.0]);
     assert_eq!(wall.y_axis, [0.0, 0.0, 1.0]);
     assert_eq!(s.panel("tilted").map(|p| p.x_axis), Some([0.6, 0.0, 0.8]));
-    let kinds: Vec<&str> = s.loads.iter().map(|l| l.kind.as_str()).collect();
-    assert_eq!(kinds, LoadKind::NAMES);
+    let kinds: Vec<&str> = s
+        .loads
+        .iter()
+        .map(|l| match l.kind {
+            LoadKind::PointForce { .. } => "point-force",
+            LoadKind::EdgeForce { .. } => "edge-force",
+            LoadKind::EdgeMoment { .. } => "edge-moment",
+            LoadKind::Gravity { .. } => "gravity",
+        })
+        .collect();
+    assert_eq!(kinds, ["point-force", "edge-force", "edge-moment", "gravity"]);
     assert_eq!(s.loads[0].label.as_deref(), Some("tip-load"));
     assert_eq!(
         s.loads[2].kind,

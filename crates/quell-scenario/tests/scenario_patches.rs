@@ -7,8 +7,7 @@ mod common;
 
 use common::{accepts, assert_invalid, assert_missing, error, line_of};
 use quell_scenario::{
-    CatalogOverrides, CatalogPatch, PatchElectrode, PatchKind, PatchRole, PatchSide, Problem, Scenario,
-    ScenarioError, TimeFunction,
+    CatalogOverrides, PatchElectrode, PatchKind, Problem, Role, Scenario, ScenarioError, Side, TimeFunction,
 };
 
 /// A valid scenario with a catalog actuator, a custom d31 sensor, a custom interdigitated
@@ -120,17 +119,17 @@ fn base_parses_to_the_values_written() {
     assert_eq!(
         act.kind,
         PatchKind::Catalog {
-            part: CatalogPatch::M5628P1,
+            part: "M5628-P1".to_owned(),
             overrides: CatalogOverrides::default()
         }
     );
-    assert_eq!((act.role, act.side), (PatchRole::Actuator, PatchSide::Top));
+    assert_eq!((act.role, act.side), (Role::Actuator, Side::Top));
     assert_eq!(act.panel, "board");
     assert_eq!(act.center_m, [0.04, 0.14]);
     let PatchKind::Custom(sensor) = &s.patches[1].kind else {
         panic!("custom")
     };
-    assert_eq!(s.patches[1].side, PatchSide::Bottom);
+    assert_eq!(s.patches[1].side, Side::Bottom);
     assert_eq!(
         (sensor.length_m, sensor.width_m, sensor.thickness_m),
         (0.03, 0.01, 0.0002)
@@ -142,7 +141,7 @@ fn base_parses_to_the_values_written() {
     );
     assert_eq!(sensor.capacitance_f, 12e-9);
     let shaker = &s.patches[2];
-    assert_eq!(shaker.role, PatchRole::Disturbance);
+    assert_eq!(shaker.role, Role::Disturbance);
     assert_eq!(shaker.angle_deg, 90.0);
     assert_eq!((shaker.min_voltage_v, shaker.max_voltage_v), (-200.0, 800.0));
     let PatchKind::Custom(custom) = &shaker.kind else {
@@ -192,7 +191,7 @@ fn catalog_overrides_are_kept() {
     assert_eq!(
         s.patches[0].kind,
         PatchKind::Catalog {
-            part: CatalogPatch::M5628P1,
+            part: "M5628-P1".to_owned(),
             overrides: CatalogOverrides {
                 active_thickness_m: Some(0.00018),
                 d33_m_per_v: Some(4.0e-10),
@@ -208,11 +207,8 @@ fn catalog_overrides_are_kept() {
 fn the_second_catalog_part_is_accepted() {
     let s = accepts(&edit("kind = \"M5628-P1\"", "kind = \"M4312-P1\""));
     assert!(matches!(
-        s.patches[0].kind,
-        PatchKind::Catalog {
-            part: CatalogPatch::M4312P1,
-            ..
-        }
+        &s.patches[0].kind,
+        PatchKind::Catalog { part, .. } if part == "M4312-P1"
     ));
 }
 

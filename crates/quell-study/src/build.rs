@@ -1,19 +1,17 @@
-//! Builds the finite-element model a scenario describes: resolves names to indices and maps the
-//! scenario's plain data onto `quell_fem::spec` — panels, supports, probes, loads with their time
-//! functions, voltage loads, joints (with the hinge hardware as point masses), Rayleigh damping
-//! and the piezo patches (placed by `quell_fem::piezo`). The scenario was validated when parsed,
-//! so the only errors left are those the FE layer finds itself (patch footprints off the panel
-//! or overlapping, joints that do not meet).
+//! Builds the finite-element model a scenario describes. The scenario is made of the model's own
+//! types (materials, edges, support and joint kinds, patch roles and sides, time functions,
+//! Rayleigh coefficients), so what is left here is resolving its names to indices — panels,
+//! materials, patches' channels — and two expansions the file keeps compact: a joint's hardware
+//! mass becomes a point mass, and a catalog patch with overrides becomes a custom patch type
+//! (placed by `quell_fem::piezo`). The scenario was validated when parsed, so the only errors
+//! left are those the FE layer finds itself (patch footprints off the panel or overlapping,
+//! joints that do not meet).
 
-use quell_dynamics::RayleighCoefficients;
 use quell_fem::piezo::{self, Patch, PiezoError};
 use quell_fem::spec::{self as fem, ModelSpec};
 use quell_fem::{FemError, Model};
 
-use quell_scenario::{
-    Damping, Edge, JointKind, LoadKind, PatchElectrode, PatchKind, PatchRole, PatchSide, RayleighSplit,
-    Scenario, SupportKind,
-};
+use quell_scenario::{LoadKind, PatchElectrode, PatchKind, Scenario};
 
 /// Why a scenario could not become a model.
 #[derive(Debug, thiserror::Error)]
@@ -53,23 +51,14 @@ pub struct BuiltModel {
     pub patches: Vec<Patch>,
 }
 
-fn edge(e: Edge) -> fem::Edge {
-    match e {
-        Edge::XMin => fem::Edge::XMin,
-        Edge::XMax => fem::Edge::XMax,
-        Edge::YMin => fem::Edge::YMin,
-        Edge::YMax => fem::Edge::YMax,
-    }
-}
-
 /// The FE patch description of a scenario patch: catalog entries with overrides become custom
 /// patch types built from the catalog's data.
 fn patch_spec(s: &Scenario, p: &quell_scenario::Patch) -> Result<piezo::PatchSpec, PiezoError> {
     let mut patch_type = match &p.kind {
         PatchKind::Catalog { part, overrides } => {
-            let mut t = piezo::catalog(part.as_str()).ok_or_else(|| PiezoError::UnknownKind {
+            let mut t = piezo::catalog(part).ok_or_else(|| PiezoError::UnknownKind {
                 patch: p.name.clone(),
-                kind: part.as_str().to_string(),
+                kind: part.clone(),
                 known: piezo::catalog_names().join(", "),
             })?;
             if let Some(h) = overrides.active_thickness_m {
@@ -134,16 +123,9 @@ fn patch_spec(s: &Scenario, p: &quell_scenario::Patch) -> Result<piezo::PatchSpe
     Ok(piezo::PatchSpec {
         name: p.name.clone(),
         kind: piezo::PatchKind::Custom(Box::new(patch_type)),
-        role: match p.role {
-            PatchRole::Actuator => piezo::Role::Actuator,
-            PatchRole::Sensor => piezo::Role::Sensor,
-            PatchRole::Disturbance => piezo::Role::Disturbance,
-        },
+        role: p.role,
         panel: index_of(&s.panels, &p.panel, |q| &q.name),
-        side: match p.side {
-            PatchSide::Top => piezo::Side::Top,
-            PatchSide::Bottom => piezo::Side::Bottom,
-        },
+        side: p.side,
         center_m: p.center_m,
         angle_deg: p.angle_deg,
         bond: None,
@@ -156,36 +138,6 @@ fn set_d1(coupling: &mut piezo::Coupling, d: f64) {
             *d1_m_v = d
         }
     }
-}
-
-fn damping(s: &Scenario) -> Result<Option<RayleighCoefficients>, BuildError> {
-    let fail = |e: quell_dynamics::DynamicsError| BuildError::Damping {
-        scenario: s.name.clone(),
-        reason: e.to_string(),
-    };
-    Ok(match s.damping {
-        // Modal damping needs the modes; the study applies it to its own models (job::plants),
-        // the FE model itself carries none.
-        Damping::None | Damping::Modal { .. } => None,
-        Damping::RayleighCoefficients { alpha_per_s, beta_s } => {
-            Some(RayleighCoefficients::new(alpha_per_s, beta_s))
-        }
-        Damping::RayleighRatio {
-            zeta,
-            frequency_hz,
-            split,
-        } => {
-            let omega = 2.0 * std::f64::consts::PI * frequency_hz;
-            Some(match split {
-                RayleighSplit::MassAndStiffness => {
-                    RayleighCoefficients::from_ratio_split(zeta, omega).map_err(fail)?
-                }
-                RayleighSplit::Stiffness => {
-                    RayleighCoefficients::from_ratio_stiffness_only(zeta, omega).map_err(fail)?
-                }
-            })
-        }
-    })
 }
 
 fn index_of<T>(items: &[T], name: &str, key: impl Fn(&T) -> &str) -> usize {
@@ -219,10 +171,8 @@ pub fn model_spec(s: &Scenario) -> ModelSpec {
         .iter()
         .map(|sup| fem::SupportSpec {
             panel: panel(&sup.panel),
-            edge: edge(sup.edge),
-            kind: match sup.kind {
-                SupportKind::Clamped => fem::SupportKind::Clamped,
-            },
+            edge: sup.edge,
+            kind: sup.kind,
         })
         .collect();
     let probes = s
@@ -253,7 +203,7 @@ pub fn model_spec(s: &Scenario) -> ModelSpec {
                 force_n,
             } => fem::LoadSpec::EdgeForce {
                 panel: panel(p),
-                edge: edge(*e),
+                edge: *e,
                 force_n: *force_n,
             },
             LoadKind::EdgeMoment {
@@ -262,7 +212,7 @@ pub fn model_spec(s: &Scenario) -> ModelSpec {
                 moment_n_m,
             } => fem::LoadSpec::EdgeMoment {
                 panel: panel(p),
-                edge: edge(*e),
+                edge: *e,
                 moment_n_m: *moment_n_m,
             },
             LoadKind::Gravity { acceleration_m_s2 } => fem::LoadSpec::Gravity {
@@ -284,19 +234,7 @@ pub fn model_spec(s: &Scenario) -> ModelSpec {
             .collect();
         joints.push(fem::JointSpec {
             name: j.name.clone(),
-            kind: match j.kind {
-                JointKind::Hinge {
-                    axis,
-                    stiffness_n_m_per_rad,
-                    damping_n_m_s_per_rad,
-                } => fem::JointKind::Hinge {
-                    stiffness_n_m_per_rad,
-                    damping_n_m_s_per_rad,
-                    axis,
-                },
-                JointKind::Rigid => fem::JointKind::Rigid,
-                JointKind::Spherical => fem::JointKind::Spherical,
-            },
+            kind: j.kind,
             a: points[0],
             b: points.get(1).copied(),
         });
@@ -324,7 +262,12 @@ pub fn model_spec(s: &Scenario) -> ModelSpec {
 /// the voltage loads on their channels, and damping.
 pub fn build_model(s: &Scenario) -> Result<BuiltModel, BuildError> {
     let mut spec = model_spec(s);
-    spec.damping = damping(s)?;
+    // Modal damping needs the modes; the study applies it to its own models (job::plants), the
+    // FE model itself carries none.
+    spec.damping = s.damping.rayleigh().map_err(|e| BuildError::Damping {
+        scenario: s.name.clone(),
+        reason: e.to_string(),
+    })?;
     let piezo_error = |source| BuildError::Piezo {
         scenario: s.name.clone(),
         source,

@@ -14,8 +14,8 @@
 //!   settling and residuals, 20·log₁₀(baseline/controlled) \[dB\] for the first-mode peak.
 
 use quell_signal::{
-    Detrend, Settling, WelchConfig, Window, amplitude_spectrum, interpolated_peak, peak_envelope,
-    reduction_db, reduction_percent, residual_amplitude, settling_time, welch,
+    DEFAULT_SETTLING_FRACTION, Detrend, Settling, WelchConfig, Window, amplitude_spectrum, interpolated_peak,
+    peak_envelope, reduction_db, reduction_percent, residual_amplitude, settling_time, welch,
 };
 use serde::Serialize;
 
@@ -35,7 +35,8 @@ settled' if the envelope still exceeds the threshold at the end of the record";
 /// Metric settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MetricsConfig {
-    /// Settling fraction of the amplitude at release (default 0.03).
+    /// Settling fraction of the amplitude at release (default
+    /// `quell_signal::DEFAULT_SETTLING_FRACTION`, 0.03).
     pub settling_fraction: f64,
     /// Trailing window of the residual amplitude \[s\] (default 5).
     pub residual_window_s: f64,
@@ -48,7 +49,7 @@ pub struct MetricsConfig {
 impl Default for MetricsConfig {
     fn default() -> Self {
         Self {
-            settling_fraction: 0.03,
+            settling_fraction: DEFAULT_SETTLING_FRACTION,
             residual_window_s: 5.0,
             welch_segment_s: 4.096,
             first_mode_band: 0.2,

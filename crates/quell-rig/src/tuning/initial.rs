@@ -72,11 +72,13 @@ pub struct InitialPidConfig {
 }
 
 impl Default for InitialPidConfig {
+    /// The tuner's own defaults ([`PidTuneConfig::default`]), capped within the GA's bounds.
     fn default() -> Self {
+        let tune = PidTuneConfig::default();
         Self {
-            phase_margin_deg: 60.0,
-            filter_ratio: 10.0,
-            integral_ratio: 10.0,
+            phase_margin_deg: tune.phase_margin_deg,
+            filter_ratio: tune.filter_ratio,
+            integral_ratio: tune.integral_ratio,
             cap: CrossoverCap::WithinBounds,
             bounds: GainBounds::default(),
         }

@@ -56,8 +56,8 @@ pub struct PidObjective<P> {
     guard: Option<LoopGuard>,
 }
 
-/// Settling fraction of the settling-time objective.
-const SETTLING_FRACTION: f64 = 0.03;
+/// Settling fraction of the settling-time objective (the metrics' 3 %).
+const SETTLING_FRACTION: f64 = quell_signal::DEFAULT_SETTLING_FRACTION;
 
 impl<P: Plant + Clone> PidObjective<P> {
     /// Runs the excitation of the free `test` once. `template` fixes everything but the gains

@@ -4,6 +4,8 @@
 
 use std::f64::consts::TAU;
 
+use quell_dynamics::{DynamicsError, RayleighCoefficients};
+
 /// Structural damping of the FE model.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum Damping {
@@ -37,18 +39,6 @@ pub enum Damping {
 }
 
 impl Damping {
-    /// The spellings of `kind` accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["rayleigh", "modal", "none"];
-
-    /// The spelling of its `kind` in a scenario file.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Damping::None => "none",
-            Damping::RayleighRatio { .. } | Damping::RayleighCoefficients { .. } => "rayleigh",
-            Damping::Modal { .. } => "modal",
-        }
-    }
-
     /// The damping ratio of mode `index` (0-based) of natural frequency `omega_rad_s` \[rad/s\]
     /// (> 0): α/(2ω) + βω/2 for Rayleigh damping, the list's entry (or its last) for modal
     /// damping, `None` without damping.
@@ -61,11 +51,19 @@ impl Damping {
         }
     }
 
-    /// The Rayleigh coefficients [α \[1/s\], β \[s\]], or `None` without Rayleigh damping. With ω = 2πf,
-    /// the mass-and-stiffness split gives α = ζω, β = ζ/ω and the stiffness split α = 0,
-    /// β = 2ζ/ω; either way ζ(ω) = α/(2ω) + βω/2 equals ζ at f.
+    /// The Rayleigh coefficients [α \[1/s\], β \[s\]], or `None` without Rayleigh damping (see
+    /// [`Damping::rayleigh`]).
     pub fn rayleigh_coefficients(&self) -> Option<[f64; 2]> {
-        match *self {
+        self.rayleigh().ok().flatten().map(|c| [c.alpha_per_s, c.beta_s])
+    }
+
+    /// The Rayleigh coefficients by `quell_dynamics`' own constructors, or `None` without
+    /// Rayleigh damping. With ω = 2πf, the mass-and-stiffness split gives α = ζω, β = ζ/ω and
+    /// the stiffness split α = 0, β = 2ζ/ω; either way ζ(ω) = α/(2ω) + βω/2 equals ζ at f. An
+    /// error only for a frequency that is not positive and finite, which a validated scenario
+    /// never has.
+    pub fn rayleigh(&self) -> Result<Option<RayleighCoefficients>, DynamicsError> {
+        Ok(match *self {
             Damping::None | Damping::Modal { .. } => None,
             Damping::RayleighRatio {
                 zeta,
@@ -74,12 +72,14 @@ impl Damping {
             } => {
                 let omega = TAU * frequency_hz;
                 Some(match split {
-                    RayleighSplit::MassAndStiffness => [zeta * omega, zeta / omega],
-                    RayleighSplit::Stiffness => [0.0, 2.0 * zeta / omega],
+                    RayleighSplit::MassAndStiffness => RayleighCoefficients::from_ratio_split(zeta, omega)?,
+                    RayleighSplit::Stiffness => RayleighCoefficients::from_ratio_stiffness_only(zeta, omega)?,
                 })
             }
-            Damping::RayleighCoefficients { alpha_per_s, beta_s } => Some([alpha_per_s, beta_s]),
-        }
+            Damping::RayleighCoefficients { alpha_per_s, beta_s } => {
+                Some(RayleighCoefficients::new(alpha_per_s, beta_s))
+            }
+        })
     }
 }
 
@@ -91,26 +91,6 @@ pub enum RayleighSplit {
     MassAndStiffness,
     /// All from the stiffness term: α = 0, β = 2ζ/ω.
     Stiffness,
-}
-
-impl RayleighSplit {
-    /// Every split, in the order of [`RayleighSplit::NAMES`].
-    pub const ALL: [RayleighSplit; 2] = [RayleighSplit::MassAndStiffness, RayleighSplit::Stiffness];
-    /// The spellings accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["mass-and-stiffness", "stiffness"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            RayleighSplit::MassAndStiffness => "mass-and-stiffness",
-            RayleighSplit::Stiffness => "stiffness",
-        }
-    }
-
-    /// The split spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|split| split.as_str() == name)
-    }
 }
 
 /// Settings of a time simulation.

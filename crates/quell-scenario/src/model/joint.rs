@@ -2,7 +2,9 @@
 //! rigid) or to the ground (spherical), optionally with a lumped mass and, for a hinge, a
 //! rotational spring and damper about its axis.
 
-/// A joint between panels or from a panel to the ground.
+/// A joint between panels or from a panel to the ground: `quell_fem::spec::JointSpec` with its
+/// points on named panels, and the hinge hardware's lumped mass (a
+/// `quell_fem::spec::PointMassSpec` at the first point) kept with the joint it belongs to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     /// Unique non-empty name (among joints).
@@ -18,7 +20,7 @@ pub struct Joint {
     pub mass_kg: f64,
 }
 
-/// One end of a joint: a point of a panel.
+/// One end of a joint: `quell_fem::spec::PanelPoint` with the panel named instead of indexed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointPoint {
     /// Name of the panel.
@@ -27,43 +29,7 @@ pub struct JointPoint {
     pub at_m: [f64; 2],
 }
 
-/// What a joint constrains.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum JointKind {
-    /// Same position of both points; the panels may rotate relative to each other about `axis`
-    /// only.
-    Hinge {
-        /// Unit hinge axis in space (default: the first panel's `y_axis`).
-        axis: [f64; 3],
-        /// Rotational spring about the axis \[N·m/rad\], ≥ 0 (default 0).
-        stiffness_n_m_per_rad: f64,
-        /// Rotational damper about the axis \[N·m·s/rad\], ≥ 0 (default 0).
-        damping_n_m_s_per_rad: f64,
-    },
-    /// Same position and orientation of both points.
-    Rigid,
-    /// The point is fixed in space, free to rotate.
-    Spherical,
-}
-
-impl JointKind {
-    /// The spellings of `kind` accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["hinge", "rigid", "spherical"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            JointKind::Hinge { .. } => "hinge",
-            JointKind::Rigid => "rigid",
-            JointKind::Spherical => "spherical",
-        }
-    }
-
-    /// How many panel points a joint of this kind joins.
-    pub fn point_count(&self) -> usize {
-        match self {
-            JointKind::Hinge { .. } | JointKind::Rigid => 2,
-            JointKind::Spherical => 1,
-        }
-    }
-}
+/// What a joint constrains: the model's own (`quell_fem::spec::JointKind`), spelled `hinge`,
+/// `rigid` and `spherical` in files. A scenario's hinge axis defaults to the first panel's
+/// `y_axis`, its spring and damper to 0.
+pub use quell_fem::spec::JointKind;

@@ -12,10 +12,7 @@ mod study;
 
 pub use dynamics::{Damping, InitialCondition, RayleighSplit, Simulation, TimeFunction};
 pub use joint::{Joint, JointKind, JointPoint};
-pub use patch::{
-    CatalogOverrides, CatalogPatch, CustomPatch, Patch, PatchElectrode, PatchKind, PatchRole, PatchSide,
-    VoltageLoad,
-};
+pub use patch::{CatalogOverrides, CustomPatch, Patch, PatchElectrode, PatchKind, Role, Side, VoltageLoad};
 pub use study::{
     AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings, Study,
     TestSetting, TuningSettings,
@@ -89,7 +86,9 @@ impl Default for Analysis {
 /// and 1 − ν12·ν21 > 0 with ν21 = ν12·E2/E1; density > 0 (the rules `validate` applies).
 pub use quell_fem::laminate::{Elasticity, Material};
 
-/// A flat rectangular panel meshed with a regular grid of plate elements.
+/// A flat rectangular panel meshed with a regular grid of plate elements:
+/// `quell_fem::spec::PanelSpec` with the material named instead of indexed (the one
+/// difference, resolved by the build).
 ///
 /// Panel coordinates (ξ, η) ∈ [0, `length_m`] × [0, `width_m`] map to the point
 /// `origin_m + ξ·x_axis + η·y_axis` in space; the panel normal is `x_axis × y_axis`.
@@ -117,42 +116,12 @@ pub struct Panel {
     pub y_axis: [f64; 3],
 }
 
-/// A panel edge, named by the panel coordinate that is constant along it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Edge {
-    /// ξ = 0 (runs along y).
-    XMin,
-    /// ξ = length (runs along y).
-    XMax,
-    /// η = 0 (runs along x).
-    YMin,
-    /// η = width (runs along x).
-    YMax,
-}
+/// A panel edge and a support kind: the model's own (`quell_fem::spec`), spelled in files as
+/// `x-min`, `x-max`, `y-min`, `y-max` and `clamped`.
+pub use quell_fem::spec::{Edge, SupportKind};
 
-impl Edge {
-    /// Every edge, in the order of [`Edge::NAMES`].
-    pub const ALL: [Edge; 4] = [Edge::XMin, Edge::XMax, Edge::YMin, Edge::YMax];
-    /// The spellings accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["x-min", "x-max", "y-min", "y-max"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Edge::XMin => "x-min",
-            Edge::XMax => "x-max",
-            Edge::YMin => "y-min",
-            Edge::YMax => "y-max",
-        }
-    }
-
-    /// The edge spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|edge| edge.as_str() == name)
-    }
-}
-
-/// A boundary condition on one whole panel edge.
+/// A boundary condition on one whole panel edge: `quell_fem::spec::SupportSpec` with the panel
+/// named instead of indexed (the one difference; the build resolves the name).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Support {
     /// Name of the supported panel.
@@ -163,34 +132,8 @@ pub struct Support {
     pub kind: SupportKind,
 }
 
-/// What a support constrains. New kinds are added here, in [`SupportKind::NAMES`] and in
-/// `as_str`; every `match` on this enum then fails to compile until it handles them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SupportKind {
-    /// All displacements and slopes of the edge fixed.
-    Clamped,
-}
-
-impl SupportKind {
-    /// Every kind, in the order of [`SupportKind::NAMES`].
-    pub const ALL: [SupportKind; 1] = [SupportKind::Clamped];
-    /// The spellings accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["clamped"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            SupportKind::Clamped => "clamped",
-        }
-    }
-
-    /// The kind spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|kind| kind.as_str() == name)
-    }
-}
-
-/// A named point of a panel whose response the studies report.
+/// A named point of a panel whose response the studies report: `quell_fem::spec::ProbeSpec`
+/// with the panel named instead of indexed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Probe {
     /// Unique non-empty name.
@@ -212,7 +155,9 @@ pub struct Load {
     pub time: TimeFunction,
 }
 
-/// The kinds of static load. Forces and accelerations are in global (space) axes.
+/// The kinds of static load. Forces and accelerations are in global (space) axes. These are
+/// `quell_fem::spec::LoadSpec`'s mechanical loads with the panel named instead of indexed (the
+/// one difference, resolved by the build); voltage loads name a patch ([`VoltageLoad`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum LoadKind {
     /// A force at one point of a panel.
@@ -251,19 +196,6 @@ pub enum LoadKind {
 }
 
 impl LoadKind {
-    /// The spellings of `kind` accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["point-force", "edge-force", "edge-moment", "gravity"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            LoadKind::PointForce { .. } => "point-force",
-            LoadKind::EdgeForce { .. } => "edge-force",
-            LoadKind::EdgeMoment { .. } => "edge-moment",
-            LoadKind::Gravity { .. } => "gravity",
-        }
-    }
-
     /// The loaded panel, or `None` for loads on every panel (gravity).
     pub fn panel(&self) -> Option<&str> {
         match self {

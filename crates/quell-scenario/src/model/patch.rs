@@ -1,11 +1,19 @@
 //! Piezoelectric patches as plain data: [`Patch`] (product, role, panel face, placement, voltage
 //! window) and [`VoltageLoad`], a static voltage on a patch. Catalog data (sizes, thicknesses,
 //! d₃₃, capacitance) is not copied here: a catalog patch names its part number and carries only
-//! the values the scenario overrides; the FE conversion resolves the rest.
+//! the values the scenario overrides; the FE conversion resolves the rest. Role and side are the
+//! model's own (`quell_fem::piezo::Role`, `Side`).
 
 use super::TimeFunction;
 
-/// A piezoelectric patch (an MFC) bonded to one face of a panel.
+/// What a patch is used for, and the face of the panel it is bonded to: the model's own types,
+/// spelled `actuator`, `sensor`, `disturbance` and `top`, `bottom` in files.
+pub use quell_fem::piezo::{Role, Side};
+
+/// A piezoelectric patch (an MFC) bonded to one face of a panel. It differs from
+/// `quell_fem::piezo::PatchSpec` where the file does: the panel is named, a catalog part carries
+/// the scenario's overrides, and the voltage window and package thickness are the patch's (the
+/// build turns them into the FE patch type).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Patch {
     /// Unique non-empty name (among patches).
@@ -13,11 +21,11 @@ pub struct Patch {
     /// The product: a catalog part or a custom description.
     pub kind: PatchKind,
     /// What the patch is used for.
-    pub role: PatchRole,
+    pub role: Role,
     /// Name of the panel it is bonded to.
     pub panel: String,
     /// The face of the panel it is bonded to.
-    pub side: PatchSide,
+    pub side: Side,
     /// Panel coordinates (ξ, η) of the centre of the active area \[m\], inside the panel.
     pub center_m: [f64; 2],
     /// Angle of the patch's long (fibre) axis from the panel's x axis, seen from the top face
@@ -47,8 +55,8 @@ impl Patch {
 pub enum PatchKind {
     /// A catalog part (MFC P1, interdigitated electrodes), with optional overrides.
     Catalog {
-        /// The part number.
-        part: CatalogPatch,
+        /// The part number, one of `quell_fem::piezo::catalog_names`.
+        part: String,
         /// Values that replace the catalog's.
         overrides: CatalogOverrides,
     },
@@ -57,46 +65,16 @@ pub enum PatchKind {
 }
 
 impl PatchKind {
-    /// The spellings of `kind` accepted in a scenario file: the catalog parts, then `custom`.
-    pub const NAMES: &'static [&'static str] = &["M5628-P1", "M4312-P1", "custom"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(&self) -> &'static str {
+    /// The spelling used in scenario files: the part number, or `custom`.
+    pub fn as_str(&self) -> &str {
         match self {
-            PatchKind::Catalog { part, .. } => part.as_str(),
-            PatchKind::Custom(_) => "custom",
-        }
-    }
-}
-
-/// A part number of the MFC P1 catalog (M-LLWW-P1: an LL × WW mm active area).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum CatalogPatch {
-    /// M-5628-P1, active area 56 × 28 mm.
-    M5628P1,
-    /// M-4312-P1, active area 43 × 12 mm.
-    M4312P1,
-}
-
-impl CatalogPatch {
-    /// Every part, in the order of [`CatalogPatch::NAMES`].
-    pub const ALL: [CatalogPatch; 2] = [CatalogPatch::M5628P1, CatalogPatch::M4312P1];
-    /// The spellings accepted in a scenario file (also the part numbers of
-    /// `quell_fem::piezo::catalog`).
-    pub const NAMES: &'static [&'static str] = &["M5628-P1", "M4312-P1"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CatalogPatch::M5628P1 => "M5628-P1",
-            CatalogPatch::M4312P1 => "M4312-P1",
+            PatchKind::Catalog { part, .. } => part,
+            PatchKind::Custom(_) => PatchKind::CUSTOM,
         }
     }
 
-    /// The part spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|part| part.as_str() == name)
-    }
+    /// The spelling of a custom patch's `kind`.
+    pub const CUSTOM: &'static str = "custom";
 }
 
 /// Catalog values a scenario replaces; `None` keeps the catalog's. Each given value is > 0.
@@ -132,7 +110,9 @@ pub struct CustomPatch {
 }
 
 /// Electrodes of a custom patch with the piezoelectric constant of that mode. Both constants
-/// are > 0: a positive voltage makes the patch expand along its long axis.
+/// are > 0: a positive voltage makes the patch expand along its long axis. Unlike
+/// `quell_fem::piezo::Electrode` it carries the constant (named by its mode, as in the file),
+/// and a through-thickness gap is the patch's own thickness.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PatchElectrode {
     /// Interdigitated electrodes (d₃₃ mode): field V/p along the long axis.
@@ -162,67 +142,6 @@ impl PatchElectrode {
     }
 }
 
-/// What a patch is used for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PatchRole {
-    /// Driven by the controller.
-    Actuator,
-    /// Read out; its electrodes are not driven (no voltage load may name it).
-    Sensor,
-    /// Driven by the disturbance (exciter) signal.
-    Disturbance,
-}
-
-impl PatchRole {
-    /// Every role, in the order of [`PatchRole::NAMES`].
-    pub const ALL: [PatchRole; 3] = [PatchRole::Actuator, PatchRole::Sensor, PatchRole::Disturbance];
-    /// The spellings accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["actuator", "sensor", "disturbance"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            PatchRole::Actuator => "actuator",
-            PatchRole::Sensor => "sensor",
-            PatchRole::Disturbance => "disturbance",
-        }
-    }
-
-    /// The role spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|role| role.as_str() == name)
-    }
-}
-
-/// The face of a panel a patch is bonded to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PatchSide {
-    /// The face the panel normal (`x_axis × y_axis`) points to.
-    Top,
-    /// The opposite face.
-    Bottom,
-}
-
-impl PatchSide {
-    /// Every side, in the order of [`PatchSide::NAMES`].
-    pub const ALL: [PatchSide; 2] = [PatchSide::Top, PatchSide::Bottom];
-    /// The spellings accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["top", "bottom"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            PatchSide::Top => "top",
-            PatchSide::Bottom => "bottom",
-        }
-    }
-
-    /// The side spelled `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|side| side.as_str() == name)
-    }
-}
-
 /// A voltage on a patch's electrodes (`[[loads]]` of kind `voltage`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct VoltageLoad {
@@ -234,9 +153,4 @@ pub struct VoltageLoad {
     pub volts: f64,
     /// Time function multiplying `volts`.
     pub time: TimeFunction,
-}
-
-impl VoltageLoad {
-    /// The spelling of its `kind` in a scenario file.
-    pub const KIND: &'static str = "voltage";
 }

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::{DampingTag, JointTag, Word};
 use crate::model::{Damping, InitialCondition, Joint, JointKind, Simulation, TimeFunction};
 
 /// `[[joints]]`.
@@ -83,7 +84,7 @@ impl From<&Joint> for RawJoint {
     fn from(j: &Joint) -> Self {
         let mut raw = RawJoint {
             name: j.name.clone(),
-            kind: j.kind.as_str().to_owned(),
+            kind: JointTag::of(&j.kind).word().to_owned(),
             panels: j.points.iter().map(|p| p.panel.clone()).collect(),
             at_m: j.points.iter().map(|p| p.at_m).collect(),
             mass_kg: Some(j.mass_kg),
@@ -106,7 +107,7 @@ impl From<&Joint> for RawJoint {
 impl From<&Damping> for RawDamping {
     fn from(d: &Damping) -> Self {
         let mut raw = RawDamping {
-            kind: d.as_str().to_owned(),
+            kind: DampingTag::of(d).word().to_owned(),
             ..RawDamping::default()
         };
         match d {
@@ -122,7 +123,7 @@ impl From<&Damping> for RawDamping {
             } => {
                 raw.zeta = Some(zeta);
                 raw.frequency_hz = Some(frequency_hz);
-                raw.split = Some(split.as_str().to_owned());
+                raw.split = Some(split.word().to_owned());
             }
             &Damping::RayleighCoefficients { alpha_per_s, beta_s } => {
                 raw.alpha_per_s = Some(alpha_per_s);

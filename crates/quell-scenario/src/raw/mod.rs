@@ -1,13 +1,22 @@
 //! The file format as serde structs: one struct per TOML table, every table rejecting unknown
 //! keys. Loads and materials are flat (every key of every form optional) so that unknown keys
-//! keep their exact source position; which keys a form needs is checked in `validate`.
+//! keep their exact source position; which keys a form needs is checked in `validate`, from the
+//! one list of each kind's keys in [`words`] (which also spells every closed choice).
 //! Serialisation goes model → raw → TOML, so the written file uses exactly these keys. Patches
 //! ([`patch`]), the joints, damping, simulation and time functions ([`dynamics`]) and the study
 //! tables ([`study`]) follow the same pattern.
+//!
+//! Why not serde's tagged enums (`#[serde(tag = "kind")]`) for the kind-tagged tables: measured
+//! with toml 1.2.3, an internally tagged enum buffers the table before it reads `kind`, so an
+//! unknown key inside `[[loads]]` is reported at the `[[loads]]` header line ("unknown field
+//! `bogus`, expected `panel` or `force_n`") and a value of the wrong type also points at the
+//! header without naming the key path. The flat structs keep both: the key's own line and path,
+//! and the value.
 
 mod dynamics;
 mod patch;
 mod study;
+mod words;
 
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +26,7 @@ pub(super) use study::{
     RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
     RawTest, RawTuning,
 };
+pub(crate) use words::{DampingTag, JointTag, LoadTag, Tag, Word};
 
 use crate::model::{Elasticity, LoadKind, Scenario, TimeFunction, VoltageLoad};
 
@@ -244,8 +254,8 @@ fn raw_panel(p: &crate::Panel) -> RawPanel {
 fn raw_support(s: &crate::Support) -> RawSupport {
     RawSupport {
         panel: s.panel.clone(),
-        edge: s.edge.as_str().to_owned(),
-        kind: s.kind.as_str().to_owned(),
+        edge: s.edge.word().to_owned(),
+        kind: s.kind.word().to_owned(),
     }
 }
 
@@ -259,7 +269,7 @@ fn raw_probe(p: &crate::Probe) -> RawProbe {
 
 fn raw_load(l: &crate::Load) -> RawLoad {
     let mut raw = RawLoad {
-        kind: l.kind.as_str().to_owned(),
+        kind: LoadTag::of(&l.kind).word().to_owned(),
         label: l.label.clone(),
         time: raw_time(&l.time),
         ..RawLoad::default()
@@ -272,7 +282,7 @@ fn raw_load(l: &crate::Load) -> RawLoad {
         }
         LoadKind::EdgeForce { panel, edge, force_n } => {
             raw.panel = Some(panel.clone());
-            raw.edge = Some(edge.as_str().to_owned());
+            raw.edge = Some(edge.word().to_owned());
             raw.force_n = Some(*force_n);
         }
         LoadKind::EdgeMoment {
@@ -281,7 +291,7 @@ fn raw_load(l: &crate::Load) -> RawLoad {
             moment_n_m,
         } => {
             raw.panel = Some(panel.clone());
-            raw.edge = Some(edge.as_str().to_owned());
+            raw.edge = Some(edge.word().to_owned());
             raw.moment_n_m = Some(*moment_n_m);
         }
         LoadKind::Gravity { acceleration_m_s2 } => {
@@ -293,7 +303,7 @@ fn raw_load(l: &crate::Load) -> RawLoad {
 
 fn raw_voltage_load(l: &VoltageLoad) -> RawLoad {
     RawLoad {
-        kind: VoltageLoad::KIND.to_owned(),
+        kind: LoadTag::Voltage.word().to_owned(),
         label: l.label.clone(),
         patch: Some(l.patch.clone()),
         volts: Some(l.volts),

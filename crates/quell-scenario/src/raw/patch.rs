@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Word;
 use crate::model::{Patch, PatchElectrode, PatchKind};
 
 /// `[[patches]]`: `kind` (and for `custom`, `electrode`) decide which keys are required.
@@ -50,9 +51,9 @@ impl From<&Patch> for RawPatch {
         let mut raw = RawPatch {
             name: p.name.clone(),
             kind: p.kind.as_str().to_owned(),
-            role: p.role.as_str().to_owned(),
+            role: p.role.word().to_owned(),
             panel: p.panel.clone(),
-            side: p.side.as_str().to_owned(),
+            side: p.side.word().to_owned(),
             center_m: p.center_m,
             angle_deg: Some(p.angle_deg),
             package_thickness_m: p.package_thickness_m,

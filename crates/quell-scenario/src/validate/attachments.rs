@@ -5,7 +5,7 @@
 use super::Checker;
 use crate::POINT_TOLERANCE_M;
 use crate::error::{Problem, ScenarioError, numbers, string};
-use crate::model::{Edge, Panel, Probe, Support, SupportKind};
+use crate::model::{Panel, Probe, Support, SupportKind};
 use crate::raw::{RawProbe, RawSupport};
 
 pub(super) fn supports(
@@ -18,16 +18,8 @@ pub(super) fn supports(
         .map(|(i, s)| {
             let base = format!("supports[{i}]");
             panel(c, &format!("{base}.panel"), &s.panel, panels)?;
-            let edge = edge(c, &format!("{base}.edge"), &s.edge)?;
-            let kind = SupportKind::from_name(&s.kind).ok_or_else(|| {
-                c.invalid(
-                    &format!("{base}.kind"),
-                    string(&s.kind),
-                    Problem::UnknownChoice {
-                        expected: SupportKind::NAMES,
-                    },
-                )
-            })?;
+            let edge = c.word(&format!("{base}.edge"), &s.edge)?;
+            let kind: SupportKind = c.word(&format!("{base}.kind"), &s.kind)?;
             Ok(Support {
                 panel: s.panel,
                 edge,
@@ -74,19 +66,6 @@ pub(super) fn panel<'p>(
             string(name),
             Problem::UnknownPanel {
                 known: panels.iter().map(|p| p.name.clone()).collect(),
-            },
-        )
-    })
-}
-
-/// The edge spelled `name`, at `path`.
-pub(super) fn edge(c: &Checker<'_>, path: &str, name: &str) -> Result<Edge, ScenarioError> {
-    Edge::from_name(name).ok_or_else(|| {
-        c.invalid(
-            path,
-            string(name),
-            Problem::UnknownChoice {
-                expected: Edge::NAMES,
             },
         )
     })

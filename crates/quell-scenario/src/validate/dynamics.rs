@@ -7,85 +7,51 @@
 use super::Checker;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Analysis, Damping, InitialCondition, RayleighSplit, Simulation};
-use crate::raw::{RawDamping, RawSimulation};
+use crate::raw::{DampingTag, RawDamping, RawSimulation, Word};
 
-const RATIO_KEYS: [&str; 2] = ["zeta", "frequency_hz"];
-const COEFFICIENT_KEYS: [&str; 2] = ["alpha_per_s", "beta_s"];
 const FORMS_HINT: &str = "give zeta and frequency_hz (a damping ratio at a frequency) or \
                           alpha_per_s and beta_s (the coefficients)";
 const MODE: &str = "initial = \"mode\"";
 const MODAL_HINT: &str = "give zeta (one damping ratio for every mode) or zeta_per_mode (a list \
                           from the first mode; modes beyond it take the last)";
-const MODAL_KEYS: &[&str] = &["kind", "zeta", "zeta_per_mode"];
 
 pub(super) fn damping(c: &Checker<'_>, raw: Option<RawDamping>) -> Result<Damping, ScenarioError> {
     let Some(d) = raw else {
         return Ok(Damping::None);
     };
-    let ratio = [d.zeta, d.frequency_hz];
-    let coefficients = [d.alpha_per_s, d.beta_s];
-    match d.kind.as_str() {
-        "none" => {
-            let written = first_written(&RATIO_KEYS, &ratio)
-                .or_else(|| first_written(&COEFFICIENT_KEYS, &coefficients))
-                .map(|(k, v)| (k, number(v)))
-                .or_else(|| d.split.as_deref().map(|s| ("split", string(s))))
-                .or_else(|| d.zeta_per_mode.as_deref().map(|z| ("zeta_per_mode", numbers(z))));
-            match written {
-                Some((key, value)) => Err(c.invalid(
-                    &format!("damping.{key}"),
-                    value,
-                    Problem::NotForKind {
-                        kind: "none",
-                        item: "damping",
-                        allowed: &["kind"],
-                    },
-                )),
-                None => Ok(Damping::None),
-            }
-        }
-        "rayleigh" => {
-            if let Some(list) = &d.zeta_per_mode {
-                return Err(c.invalid(
-                    "damping.zeta_per_mode",
-                    numbers(list),
-                    Problem::OnlyWith {
-                        condition: "kind = \"modal\"",
-                    },
-                ));
-            }
-            rayleigh(c, &d, ratio, coefficients)
-        }
-        "modal" => modal(c, &d),
-        other => Err(c.invalid(
-            "damping.kind",
-            string(other),
-            Problem::UnknownChoice {
-                expected: Damping::NAMES,
+    if let (Some(DampingTag::Rayleigh), Some(list)) = (DampingTag::from_word(&d.kind), &d.zeta_per_mode) {
+        return Err(c.invalid(
+            "damping.zeta_per_mode",
+            numbers(list),
+            Problem::OnlyWith {
+                condition: "kind = \"modal\"",
             },
-        )),
+        ));
+    }
+    match c.tag::<DampingTag>("damping", &d.kind, present(&d))? {
+        DampingTag::None => Ok(Damping::None),
+        DampingTag::Rayleigh => rayleigh(c, &d),
+        DampingTag::Modal => modal(c, &d),
     }
 }
 
-/// `kind = "modal"`: `zeta` or `zeta_per_mode`, each ratio in (0, 1), no Rayleigh keys.
-fn modal(c: &Checker<'_>, d: &RawDamping) -> Result<Damping, ScenarioError> {
-    let foreign = [
+/// The optional keys written in `[damping]`, with their values as TOML.
+fn present(d: &RawDamping) -> Vec<(&'static str, String)> {
+    [
+        ("zeta", d.zeta.map(number)),
         ("frequency_hz", d.frequency_hz.map(number)),
         ("alpha_per_s", d.alpha_per_s.map(number)),
         ("beta_s", d.beta_s.map(number)),
         ("split", d.split.as_deref().map(string)),
-    ];
-    if let Some((key, value)) = foreign.into_iter().find_map(|(k, v)| v.map(|v| (k, v))) {
-        return Err(c.invalid(
-            &format!("damping.{key}"),
-            value,
-            Problem::NotForKind {
-                kind: "modal",
-                item: "damping",
-                allowed: MODAL_KEYS,
-            },
-        ));
-    }
+        ("zeta_per_mode", d.zeta_per_mode.as_deref().map(numbers)),
+    ]
+    .into_iter()
+    .filter_map(|(k, v)| v.map(|v| (k, v)))
+    .collect()
+}
+
+/// `kind = "modal"` (its keys checked): `zeta` or `zeta_per_mode`, each ratio in (0, 1).
+fn modal(c: &Checker<'_>, d: &RawDamping) -> Result<Damping, ScenarioError> {
     let (key, list) = match (d.zeta, &d.zeta_per_mode) {
         (Some(_), Some(list)) => {
             return Err(c.invalid(
@@ -126,18 +92,13 @@ fn ratio_in_range(c: &Checker<'_>, key: &str, zeta: f64) -> Result<f64, Scenario
     Ok(zeta)
 }
 
-fn rayleigh(
-    c: &Checker<'_>,
-    d: &RawDamping,
-    ratio: [Option<f64>; 2],
-    coefficients: [Option<f64>; 2],
-) -> Result<Damping, ScenarioError> {
+/// `kind = "rayleigh"` (its keys checked): exactly one of the ratio and coefficient forms.
+fn rayleigh(c: &Checker<'_>, d: &RawDamping) -> Result<Damping, ScenarioError> {
+    let ratio = [("zeta", d.zeta), ("frequency_hz", d.frequency_hz)];
+    let coefficients = [("alpha_per_s", d.alpha_per_s), ("beta_s", d.beta_s)];
     let need =
         |key: &str, x: Option<f64>| x.ok_or_else(|| c.missing("damping", key, Some(FORMS_HINT.to_owned())));
-    match (
-        first_written(&RATIO_KEYS, &ratio),
-        first_written(&COEFFICIENT_KEYS, &coefficients),
-    ) {
+    match (first_written(ratio), first_written(coefficients)) {
         (Some((ratio_key, _)), Some((key, value))) => Err(c.invalid(
             &format!("damping.{key}"),
             number(value),
@@ -151,12 +112,7 @@ fn rayleigh(
             let zeta = ratio_in_range(c, "damping.zeta", need("zeta", d.zeta)?)?;
             let frequency_hz = c.positive("damping.frequency_hz", need("frequency_hz", d.frequency_hz)?)?;
             let split = match &d.split {
-                Some(name) => c.choice(
-                    "damping.split",
-                    name,
-                    RayleighSplit::from_name,
-                    RayleighSplit::NAMES,
-                )?,
+                Some(name) => c.word("damping.split", name)?,
                 None => RayleighSplit::default(),
             };
             Ok(Damping::RayleighRatio {
@@ -243,7 +199,7 @@ fn initial(
             "simulation.initial",
             string(name),
             Problem::UnknownChoice {
-                expected: InitialCondition::NAMES,
+                expected: InitialCondition::NAMES.to_vec(),
             },
         ));
     }
@@ -300,6 +256,6 @@ fn mode_velocity(c: &Checker<'_>, s: &RawSimulation) -> Result<f64, ScenarioErro
 }
 
 /// The first key of a form that is written, with its value.
-fn first_written(keys: &[&'static str], values: &[Option<f64>]) -> Option<(&'static str, f64)> {
-    keys.iter().zip(values).find_map(|(&k, v)| v.map(|v| (k, v)))
+fn first_written(form: [(&'static str, Option<f64>); 2]) -> Option<(&'static str, f64)> {
+    form.into_iter().find_map(|(k, v)| v.map(|v| (k, v)))
 }

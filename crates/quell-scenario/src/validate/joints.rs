@@ -9,26 +9,7 @@ use super::panels::unit;
 use crate::JOINT_TOLERANCE_M;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Joint, JointKind, JointPoint, Panel};
-use crate::raw::RawJoint;
-
-/// Each joint kind with every key it takes.
-const JOINT_KEYS: [(&str, &[&str]); 3] = [
-    (
-        "hinge",
-        &[
-            "name",
-            "kind",
-            "panels",
-            "at_m",
-            "mass_kg",
-            "stiffness_n_m_per_rad",
-            "damping_n_m_s_per_rad",
-            "axis",
-        ],
-    ),
-    ("rigid", &["name", "kind", "panels", "at_m", "mass_kg"]),
-    ("spherical", &["name", "kind", "panels", "at_m", "mass_kg"]),
-];
+use crate::raw::{JointTag, RawJoint};
 
 pub(super) fn joints(
     c: &Checker<'_>,
@@ -50,33 +31,11 @@ pub(super) fn joints(
 
 fn joint(c: &Checker<'_>, base: &str, j: RawJoint, panels: &[Panel]) -> Result<Joint, ScenarioError> {
     let path = |key: &str| format!("{base}.{key}");
-    let (kind, allowed) = JOINT_KEYS
-        .into_iter()
-        .find(|(k, _)| *k == j.kind)
-        .ok_or_else(|| {
-            c.invalid(
-                &path("kind"),
-                string(&j.kind),
-                Problem::UnknownChoice {
-                    expected: JointKind::NAMES,
-                },
-            )
-        })?;
-    if let Some((key, value)) = present(&j).into_iter().find(|(k, _)| !allowed.contains(k)) {
-        return Err(c.invalid(
-            &path(key),
-            value,
-            Problem::NotForKind {
-                kind,
-                item: "joints",
-                allowed,
-            },
-        ));
-    }
+    let kind = c.tag::<JointTag>(base, &j.kind, present(&j))?;
     let points = points(c, base, kind, &j, panels)?;
     let non_negative = |key: &str, x: Option<f64>| c.non_negative(&path(key), x.unwrap_or(0.0));
     let joint_kind = match kind {
-        "hinge" => {
+        JointTag::Hinge => {
             let first = panels
                 .iter()
                 .find(|p| p.name == points[0].panel)
@@ -87,8 +46,8 @@ fn joint(c: &Checker<'_>, base: &str, j: RawJoint, panels: &[Panel]) -> Result<J
                 damping_n_m_s_per_rad: non_negative("damping_n_m_s_per_rad", j.damping_n_m_s_per_rad)?,
             }
         }
-        "rigid" => JointKind::Rigid,
-        _ => JointKind::Spherical,
+        JointTag::Rigid => JointKind::Rigid,
+        JointTag::Spherical => JointKind::Spherical,
     };
     Ok(Joint {
         name: j.name,
@@ -103,14 +62,13 @@ fn joint(c: &Checker<'_>, base: &str, j: RawJoint, panels: &[Panel]) -> Result<J
 fn points(
     c: &Checker<'_>,
     base: &str,
-    kind: &'static str,
+    kind: JointTag,
     j: &RawJoint,
     panels: &[Panel],
 ) -> Result<Vec<JointPoint>, ScenarioError> {
-    let (expected, what) = if kind == "spherical" {
-        (1, "panel for a spherical joint (to the ground)")
-    } else {
-        (2, "panels for a hinge or rigid joint")
+    let (expected, what) = match kind {
+        JointTag::Spherical => (1, "panel for a spherical joint (to the ground)"),
+        JointTag::Hinge | JointTag::Rigid => (2, "panels for a hinge or rigid joint"),
     };
     let count = |key: &str, found: usize, value: String, what: &'static str| {
         if found == expected {
@@ -197,15 +155,4 @@ fn present(j: &RawJoint) -> Vec<(&'static str, String)> {
     .into_iter()
     .filter_map(|(k, v)| v.map(|v| (k, v)))
     .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_joint_kind_has_its_keys() {
-        let names: Vec<&str> = JOINT_KEYS.iter().map(|(k, _)| *k).collect();
-        assert_eq!(names, JointKind::NAMES);
-    }
 }

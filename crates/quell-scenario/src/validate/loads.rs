@@ -4,11 +4,11 @@
 //! unique across all loads.
 
 use super::Checker;
-use super::attachments::{edge, panel, point};
+use super::attachments::{panel, point};
 use super::time;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
-use crate::model::{Load, LoadKind, Panel, Patch, PatchRole, VoltageLoad};
-use crate::raw::RawLoad;
+use crate::model::{Load, LoadKind, Panel, Patch, Role, VoltageLoad};
+use crate::raw::{LoadTag, RawLoad};
 
 /// The validated loads, mechanical and electrical, each in file order.
 #[derive(Default)]
@@ -67,27 +67,6 @@ pub(super) fn loads(
     Ok(out)
 }
 
-/// Every load kind's spelling: the mechanical ones, then `voltage`.
-pub(super) const LOAD_KINDS: &[&str] = &["point-force", "edge-force", "edge-moment", "gravity", "voltage"];
-
-/// Each load kind with every key it takes.
-const LOAD_KEYS: [(&str, &[&str]); 5] = [
-    (
-        "point-force",
-        &["kind", "label", "panel", "at_m", "force_n", "time"],
-    ),
-    (
-        "edge-force",
-        &["kind", "label", "panel", "edge", "force_n", "time"],
-    ),
-    (
-        "edge-moment",
-        &["kind", "label", "panel", "edge", "moment_n_m", "time"],
-    ),
-    ("gravity", &["kind", "label", "acceleration_m_s2", "time"]),
-    ("voltage", &["kind", "label", "patch", "volts", "time"]),
-];
-
 fn load_kind<'p>(
     c: &Checker<'_>,
     base: &str,
@@ -95,28 +74,7 @@ fn load_kind<'p>(
     panels: &[Panel],
     patches: &'p [Patch],
 ) -> Result<Parsed<'p>, ScenarioError> {
-    let unknown_kind = || {
-        c.invalid(
-            &format!("{base}.kind"),
-            string(&l.kind),
-            Problem::UnknownChoice { expected: LOAD_KINDS },
-        )
-    };
-    let (kind, allowed) = LOAD_KEYS
-        .into_iter()
-        .find(|(k, _)| *k == l.kind)
-        .ok_or_else(unknown_kind)?;
-    if let Some((key, value)) = present(l).into_iter().find(|(k, _)| !allowed.contains(k)) {
-        return Err(c.invalid(
-            &format!("{base}.{key}"),
-            value,
-            Problem::NotForKind {
-                kind,
-                item: "loads",
-                allowed,
-            },
-        ));
-    }
+    let kind = c.tag::<LoadTag>(base, &l.kind, present(l))?;
     let need = |key: &str| c.missing(base, key, None);
     let path = |key: &str| format!("{base}.{key}");
     let on = |name: &Option<String>| -> Result<(String, &Panel), ScenarioError> {
@@ -124,10 +82,10 @@ fn load_kind<'p>(
         let p = panel(c, &path("panel"), &name, panels)?;
         Ok((name, p))
     };
-    let edge_of = |e: &Option<String>| edge(c, &path("edge"), e.as_deref().ok_or_else(|| need("edge"))?);
+    let edge_of = |e: &Option<String>| c.word(&path("edge"), e.as_deref().ok_or_else(|| need("edge"))?);
     let force = || c.finite_all(&path("force_n"), l.force_n.ok_or_else(|| need("force_n"))?);
     Ok(Parsed::Mechanical(match kind {
-        "point-force" => {
+        LoadTag::PointForce => {
             let (panel, p) = on(&l.panel)?;
             let at_m = point(c, &path("at_m"), l.at_m.ok_or_else(|| need("at_m"))?, p)?;
             LoadKind::PointForce {
@@ -136,12 +94,12 @@ fn load_kind<'p>(
                 force_n: force()?,
             }
         }
-        "edge-force" => LoadKind::EdgeForce {
+        LoadTag::EdgeForce => LoadKind::EdgeForce {
             panel: on(&l.panel)?.0,
             edge: edge_of(&l.edge)?,
             force_n: force()?,
         },
-        "edge-moment" => LoadKind::EdgeMoment {
+        LoadTag::EdgeMoment => LoadKind::EdgeMoment {
             panel: on(&l.panel)?.0,
             edge: edge_of(&l.edge)?,
             moment_n_m: c.finite(
@@ -149,14 +107,13 @@ fn load_kind<'p>(
                 l.moment_n_m.ok_or_else(|| need("moment_n_m"))?,
             )?,
         },
-        "gravity" => LoadKind::Gravity {
+        LoadTag::Gravity => LoadKind::Gravity {
             acceleration_m_s2: c.finite_all(
                 &path("acceleration_m_s2"),
                 l.acceleration_m_s2.ok_or_else(|| need("acceleration_m_s2"))?,
             )?,
         },
-        "voltage" => return voltage(c, base, l, patches),
-        _ => return Err(unknown_kind()),
+        LoadTag::Voltage => return voltage(c, base, l, patches),
     }))
 }
 
@@ -178,7 +135,7 @@ fn voltage<'p>(
             },
         )
     })?;
-    if p.role == PatchRole::Sensor {
+    if p.role == Role::Sensor {
         return Err(c.invalid(
             &patch_path,
             string(&name),
@@ -228,17 +185,4 @@ fn present(l: &RawLoad) -> Vec<(&'static str, String)> {
     .into_iter()
     .filter_map(|(k, v)| v.map(|v| (k, v)))
     .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_load_kind_has_its_keys() {
-        let names: Vec<&str> = LOAD_KEYS.iter().map(|(k, _)| *k).collect();
-        assert_eq!(names, LOAD_KINDS);
-        assert_eq!(&LOAD_KINDS[..4], LoadKind::NAMES);
-        assert_eq!(LOAD_KINDS[4], VoltageLoad::KIND);
-    }
 }

@@ -18,7 +18,7 @@ mod time;
 
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Analysis, Scenario, Study};
-use crate::raw::{RawAnalysis, RawScenario};
+use crate::raw::{RawAnalysis, RawScenario, Tag, Word};
 use crate::source::SourceMap;
 
 /// Validates `raw`, parsed from a source indexed by `map`.
@@ -158,7 +158,41 @@ impl Checker<'_> {
         from_name: impl Fn(&str) -> Option<T>,
         expected: &'static [&'static str],
     ) -> Result<T, ScenarioError> {
-        from_name(name).ok_or_else(|| self.invalid(path, string(name), Problem::UnknownChoice { expected }))
+        from_name(name).ok_or_else(|| self.unknown_choice(path, name, expected.to_vec()))
+    }
+
+    /// The value of `W` spelled `name` at `path`, or an error listing every spelling of `W`.
+    fn word<W: Word>(&self, path: &str, name: &str) -> Result<W, ScenarioError> {
+        W::from_word(name).ok_or_else(|| self.unknown_choice(path, name, W::words()))
+    }
+
+    /// The `kind` of the table at `base`, spelled `name`; an error naming the first key of
+    /// `present` (the optional keys written, with their values) that this kind does not take.
+    fn tag<T: Tag>(
+        &self,
+        base: &str,
+        name: &str,
+        present: Vec<(&'static str, String)>,
+    ) -> Result<T, ScenarioError> {
+        let tag = self.word::<T>(&crate::parse::join(base, "kind"), name)?;
+        let allowed = tag.keys();
+        match present.into_iter().find(|(k, _)| !allowed.contains(k)) {
+            Some((key, value)) => Err(self.invalid(
+                &crate::parse::join(base, key),
+                value,
+                Problem::NotForKind {
+                    kind: tag.word(),
+                    item: T::ITEMS,
+                    allowed,
+                },
+            )),
+            None => Ok(tag),
+        }
+    }
+
+    /// A [`Problem::UnknownChoice`] for `name` at `path`.
+    fn unknown_choice(&self, path: &str, name: &str, expected: Vec<&'static str>) -> ScenarioError {
+        self.invalid(path, string(name), Problem::UnknownChoice { expected })
     }
 
     /// `xs` if every component is finite.

@@ -6,11 +6,9 @@
 use super::Checker;
 use super::attachments::{panel, point};
 use crate::error::{Problem, ScenarioError, number, string};
-use crate::model::{
-    CatalogOverrides, CatalogPatch, CustomPatch, Material, Panel, Patch, PatchElectrode, PatchKind,
-    PatchRole, PatchSide,
-};
+use crate::model::{CatalogOverrides, CustomPatch, Material, Panel, Patch, PatchElectrode, PatchKind};
 use crate::raw::RawPatch;
+use quell_fem::piezo::catalog_names;
 
 const CUSTOM: &str = "kind = \"custom\"";
 const THROUGH_THICKNESS: &str = "kind = \"custom\" and electrode = \"through-thickness\"";
@@ -44,19 +42,9 @@ fn patch(
     materials: &[Material],
 ) -> Result<Patch, ScenarioError> {
     let path = |key: &str| format!("{base}.{key}");
-    let kind_name = p.kind.clone();
-    let catalog = if kind_name == "custom" {
-        None
-    } else {
-        Some(c.choice(
-            &path("kind"),
-            &kind_name,
-            CatalogPatch::from_name,
-            PatchKind::NAMES,
-        )?)
-    };
-    let role = c.choice(&path("role"), &p.role, PatchRole::from_name, PatchRole::NAMES)?;
-    let side = c.choice(&path("side"), &p.side, PatchSide::from_name, PatchSide::NAMES)?;
+    let catalog = catalog_part(c, &path("kind"), &p.kind)?;
+    let role = c.word(&path("role"), &p.role)?;
+    let side = c.word(&path("side"), &p.side)?;
     let on = panel(c, &path("panel"), &p.panel, panels)?;
     let center_m = point(c, &path("center_m"), p.center_m, on)?;
     let angle_deg = c.finite(
@@ -84,6 +72,20 @@ fn patch(
         min_voltage_v,
         max_voltage_v,
     })
+}
+
+/// The catalog part spelled `kind` (one of `quell_fem::piezo::catalog_names`), or `None` for
+/// `custom`.
+fn catalog_part(c: &Checker<'_>, path: &str, kind: &str) -> Result<Option<String>, ScenarioError> {
+    let parts = catalog_names();
+    if kind == PatchKind::CUSTOM {
+        Ok(None)
+    } else if parts.contains(&kind) {
+        Ok(Some(kind.to_owned()))
+    } else {
+        let expected = parts.into_iter().chain([PatchKind::CUSTOM]).collect();
+        Err(c.unknown_choice(path, kind, expected))
+    }
 }
 
 /// A catalog patch's overrides; custom-only keys are rejected.
@@ -179,7 +181,7 @@ fn custom(
                 &format!("{base}.electrode"),
                 string(other),
                 Problem::UnknownChoice {
-                    expected: PatchElectrode::NAMES,
+                    expected: PatchElectrode::NAMES.to_vec(),
                 },
             ));
         }

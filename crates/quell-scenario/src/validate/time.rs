@@ -22,7 +22,7 @@ pub(super) fn function(c: &Checker<'_>, base: &str, t: RawTime) -> Result<TimeFu
             &path("kind"),
             string(&t.kind),
             Problem::UnknownChoice {
-                expected: TimeFunction::NAMES,
+                expected: TimeFunction::NAMES.to_vec(),
             },
         )
     })?;

@@ -52,7 +52,7 @@ use quell_rig::rig::{
     loop_plant,
 };
 use quell_rig::tuning::{InitialPid, LoopGuard, initial_pid, tune_pid_ga};
-use quell_scenario::{PatchRole, Scenario};
+use quell_scenario::Scenario;
 use settings::Settings;
 
 /// Mode shapes drawn in the report.
@@ -313,7 +313,7 @@ fn controller_list(
 
 /// The rated windows of the scenario's driven patches (the tightest over the actuators).
 fn patch_ratings(scenario: &Scenario) -> runs::PatchRatings {
-    let window = |role: PatchRole| {
+    let window = |role: Role| {
         scenario
             .patches
             .iter()
@@ -323,8 +323,8 @@ fn patch_ratings(scenario: &Scenario) -> runs::PatchRatings {
             })
     };
     runs::PatchRatings {
-        actuator_v: window(PatchRole::Actuator),
-        exciter_v: window(PatchRole::Disturbance),
+        actuator_v: window(Role::Actuator),
+        exciter_v: window(Role::Disturbance),
     }
 }
 

@@ -32,7 +32,7 @@ use quell_fem::piezo::Role;
 use super::JobError;
 use crate::build::{BuiltModel, build_model};
 use crate::reduced::{LinearizationPoint, ModalDamping, ReducedModel, ReducedModelConfig, reduced_model};
-use quell_scenario::{Damping, Load, LoadKind, PatchRole, Scenario, TimeFunction, VoltageLoad};
+use quell_scenario::{Damping, Load, LoadKind, Scenario, TimeFunction, VoltageLoad};
 
 /// The model on the rig and its reduced form.
 #[derive(Debug, Clone)]
@@ -57,9 +57,9 @@ fn bias_loads(scenario: &Scenario, actuator_bias_v: f64, exciter_bias_v: f64) ->
         .iter()
         .filter_map(|p| {
             let volts = match p.role {
-                PatchRole::Actuator => actuator_bias_v,
-                PatchRole::Disturbance => exciter_bias_v,
-                PatchRole::Sensor => return None,
+                Role::Actuator => actuator_bias_v,
+                Role::Disturbance => exciter_bias_v,
+                Role::Sensor => return None,
             };
             (volts != 0.0).then(|| VoltageLoad {
                 label: Some(format!("bias {}", p.name)),

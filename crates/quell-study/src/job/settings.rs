@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::JobError;
 use super::plants::RigModel;
 use quell_rig::plant::ConfigError;
-use quell_rig::protocol::TestKind;
+use quell_rig::protocol::{MetricsConfig, TestKind};
 use quell_rig::rig::{
     AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, RigConfig,
     RolloffSpec,
@@ -34,9 +34,6 @@ pub struct JobConfig {
     /// Decay recorded by the confirmation \[s\] (default: `tuning.confirm_decay_s`).
     pub confirm_decay_s: Option<f64>,
 }
-
-/// Settling fraction of the study's settling times (the paper's 3 %).
-pub(crate) const SETTLING_FRACTION: f64 = 0.03;
 
 /// Everything a run needs, resolved.
 #[derive(Debug, Clone)]
@@ -69,10 +66,11 @@ pub(crate) struct Settings {
     pub extra: Vec<(String, ControlLaw)>,
 }
 
-/// T_s = ln(1/fraction)/(ζω) [s], or 60 periods without damping.
+/// T_s = ln(1/fraction)/(ζω) [s] with the settling fraction of the metrics the study runs (the
+/// paper's 3 %), or 60 periods without damping.
 fn settling_estimate(f_hz: f64, zeta: f64) -> f64 {
     if zeta > 0.0 {
-        (1.0 / SETTLING_FRACTION).ln() / (zeta * TAU * f_hz)
+        (1.0 / MetricsConfig::default().settling_fraction).ln() / (zeta * TAU * f_hz)
     } else {
         60.0 / f_hz
     }

@@ -11,7 +11,7 @@ use quell_live::LiveError;
 use quell_live::device::{DeviceConfig, DeviceReport, Faults, describe, serve};
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::RigError;
-use quell_scenario::PatchRole;
+use quell_scenario::Role;
 use quell_study::job::study_rig;
 use serde_json::json;
 
@@ -118,7 +118,7 @@ fn run_serve(args: ServeArgs) -> Outcome {
     let windows: Vec<(f64, f64)> = scenario
         .patches
         .iter()
-        .filter(|p| p.role == PatchRole::Actuator)
+        .filter(|p| p.role == Role::Actuator)
         .map(|p| (p.min_voltage_v, p.max_voltage_v))
         .collect();
     let description = describe(&scenario.name, &rig.rig, &windows);

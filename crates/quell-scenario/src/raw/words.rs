@@ -1,0 +1,259 @@
+//! The words of the file format: how each closed choice is spelled in a scenario file, and for
+//! each kind-tagged table (`[[loads]]`, `[[joints]]`, `[damping]`) which keys each `kind` takes.
+//! The choices are the model's own types (`quell_fem::spec::Edge`, `SupportKind`, `JointKind`,
+//! `quell_fem::piezo::Role`, `Side`); this module only spells them, once: parsing, the error
+//! messages' lists of accepted spellings and serialisation all read [`Word`].
+
+use quell_fem::piezo::{Role, Side};
+use quell_fem::spec::{Edge, JointKind, SupportKind};
+
+use crate::model::{Damping, LoadKind, RayleighSplit};
+
+/// A closed set of values with one spelling each in a scenario file.
+pub(crate) trait Word: Copy + 'static {
+    /// Every value, in the order messages list them.
+    const ALL: &'static [Self];
+
+    /// The spelling in a scenario file.
+    fn word(self) -> &'static str;
+
+    /// The value spelled `name`, if any.
+    fn from_word(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|w| w.word() == name)
+    }
+
+    /// Every spelling, in the order of [`Word::ALL`].
+    fn words() -> Vec<&'static str> {
+        Self::ALL.iter().map(|w| w.word()).collect()
+    }
+}
+
+impl Word for Edge {
+    const ALL: &'static [Self] = &[Edge::XMin, Edge::XMax, Edge::YMin, Edge::YMax];
+    fn word(self) -> &'static str {
+        match self {
+            Edge::XMin => "x-min",
+            Edge::XMax => "x-max",
+            Edge::YMin => "y-min",
+            Edge::YMax => "y-max",
+        }
+    }
+}
+
+impl Word for SupportKind {
+    const ALL: &'static [Self] = &[SupportKind::Clamped];
+    fn word(self) -> &'static str {
+        match self {
+            SupportKind::Clamped => "clamped",
+        }
+    }
+}
+
+impl Word for Role {
+    const ALL: &'static [Self] = &[Role::Actuator, Role::Sensor, Role::Disturbance];
+    fn word(self) -> &'static str {
+        match self {
+            Role::Actuator => "actuator",
+            Role::Sensor => "sensor",
+            Role::Disturbance => "disturbance",
+        }
+    }
+}
+
+impl Word for Side {
+    const ALL: &'static [Self] = &[Side::Top, Side::Bottom];
+    fn word(self) -> &'static str {
+        self.name()
+    }
+}
+
+impl Word for RayleighSplit {
+    const ALL: &'static [Self] = &[RayleighSplit::MassAndStiffness, RayleighSplit::Stiffness];
+    fn word(self) -> &'static str {
+        match self {
+            RayleighSplit::MassAndStiffness => "mass-and-stiffness",
+            RayleighSplit::Stiffness => "stiffness",
+        }
+    }
+}
+
+/// The `kind` of a kind-tagged table: its spelling and every key a table of that kind takes.
+pub(crate) trait Tag: Word {
+    /// What the tables are, plural, for messages (`loads`).
+    const ITEMS: &'static str;
+
+    /// Every key a table of this kind takes.
+    fn keys(self) -> &'static [&'static str];
+}
+
+/// The `kind` of a `[[loads]]` item: the mechanical [`LoadKind`]s, then `voltage`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LoadTag {
+    PointForce,
+    EdgeForce,
+    EdgeMoment,
+    Gravity,
+    Voltage,
+}
+
+impl Word for LoadTag {
+    const ALL: &'static [Self] = &[
+        LoadTag::PointForce,
+        LoadTag::EdgeForce,
+        LoadTag::EdgeMoment,
+        LoadTag::Gravity,
+        LoadTag::Voltage,
+    ];
+    fn word(self) -> &'static str {
+        match self {
+            LoadTag::PointForce => "point-force",
+            LoadTag::EdgeForce => "edge-force",
+            LoadTag::EdgeMoment => "edge-moment",
+            LoadTag::Gravity => "gravity",
+            LoadTag::Voltage => "voltage",
+        }
+    }
+}
+
+impl LoadTag {
+    /// The tag of a mechanical load.
+    pub fn of(kind: &LoadKind) -> Self {
+        match kind {
+            LoadKind::PointForce { .. } => LoadTag::PointForce,
+            LoadKind::EdgeForce { .. } => LoadTag::EdgeForce,
+            LoadKind::EdgeMoment { .. } => LoadTag::EdgeMoment,
+            LoadKind::Gravity { .. } => LoadTag::Gravity,
+        }
+    }
+}
+
+impl Tag for LoadTag {
+    const ITEMS: &'static str = "loads";
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            LoadTag::PointForce => &["kind", "label", "panel", "at_m", "force_n", "time"],
+            LoadTag::EdgeForce => &["kind", "label", "panel", "edge", "force_n", "time"],
+            LoadTag::EdgeMoment => &["kind", "label", "panel", "edge", "moment_n_m", "time"],
+            LoadTag::Gravity => &["kind", "label", "acceleration_m_s2", "time"],
+            LoadTag::Voltage => &["kind", "label", "patch", "volts", "time"],
+        }
+    }
+}
+
+/// The `kind` of a `[[joints]]` item.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum JointTag {
+    Hinge,
+    Rigid,
+    Spherical,
+}
+
+impl Word for JointTag {
+    const ALL: &'static [Self] = &[JointTag::Hinge, JointTag::Rigid, JointTag::Spherical];
+    fn word(self) -> &'static str {
+        match self {
+            JointTag::Hinge => "hinge",
+            JointTag::Rigid => "rigid",
+            JointTag::Spherical => "spherical",
+        }
+    }
+}
+
+impl JointTag {
+    /// The tag of a joint kind.
+    pub fn of(kind: &JointKind) -> Self {
+        match kind {
+            JointKind::Hinge { .. } => JointTag::Hinge,
+            JointKind::Rigid => JointTag::Rigid,
+            JointKind::Spherical => JointTag::Spherical,
+        }
+    }
+}
+
+impl Tag for JointTag {
+    const ITEMS: &'static str = "joints";
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            JointTag::Hinge => &[
+                "name",
+                "kind",
+                "panels",
+                "at_m",
+                "mass_kg",
+                "stiffness_n_m_per_rad",
+                "damping_n_m_s_per_rad",
+                "axis",
+            ],
+            JointTag::Rigid | JointTag::Spherical => &["name", "kind", "panels", "at_m", "mass_kg"],
+        }
+    }
+}
+
+/// The `kind` of `[damping]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum DampingTag {
+    Rayleigh,
+    Modal,
+    None,
+}
+
+impl Word for DampingTag {
+    const ALL: &'static [Self] = &[DampingTag::Rayleigh, DampingTag::Modal, DampingTag::None];
+    fn word(self) -> &'static str {
+        match self {
+            DampingTag::Rayleigh => "rayleigh",
+            DampingTag::Modal => "modal",
+            DampingTag::None => "none",
+        }
+    }
+}
+
+impl DampingTag {
+    /// The tag of a damping.
+    pub fn of(damping: &Damping) -> Self {
+        match damping {
+            Damping::None => DampingTag::None,
+            Damping::RayleighRatio { .. } | Damping::RayleighCoefficients { .. } => DampingTag::Rayleigh,
+            Damping::Modal { .. } => DampingTag::Modal,
+        }
+    }
+}
+
+impl Tag for DampingTag {
+    const ITEMS: &'static str = "damping";
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            DampingTag::Rayleigh => &["kind", "zeta", "frequency_hz", "split", "alpha_per_s", "beta_s"],
+            DampingTag::Modal => &["kind", "zeta", "zeta_per_mode"],
+            DampingTag::None => &["kind"],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every value spells differently and reads back from its spelling.
+    fn round_trip<W: Word + PartialEq + std::fmt::Debug>() {
+        for &w in W::ALL {
+            assert_eq!(W::from_word(w.word()), Some(w));
+        }
+        let mut words = W::words();
+        words.sort_unstable();
+        words.dedup();
+        assert_eq!(words.len(), W::ALL.len());
+    }
+
+    #[test]
+    fn every_word_reads_back() {
+        round_trip::<Edge>();
+        round_trip::<SupportKind>();
+        round_trip::<Role>();
+        round_trip::<Side>();
+        round_trip::<RayleighSplit>();
+        round_trip::<LoadTag>();
+        round_trip::<JointTag>();
+        round_trip::<DampingTag>();
+    }
+}
