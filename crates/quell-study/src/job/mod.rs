@@ -51,7 +51,7 @@ use quell_rig::rig::{
     ControllerSpec, Feedback, ModalCoupling, PidSpec, Rig, analyze_controller, calibrate_sensor, loop_plant,
 };
 use quell_rig::tuning::{LoopGuard, initial_pid, tune_pid_ga};
-use quell_scenario::{PatchRole, Scenario};
+use quell_scenario::Scenario;
 use settings::Settings;
 
 /// Mode shapes drawn in the report.
@@ -317,7 +317,7 @@ fn controller_list(
 
 /// The rated windows of the scenario's driven patches (the tightest over the actuators).
 fn patch_ratings(scenario: &Scenario) -> runs::PatchRatings {
-    let window = |role: PatchRole| {
+    let window = |role: Role| {
         scenario
             .patches
             .iter()
@@ -327,8 +327,8 @@ fn patch_ratings(scenario: &Scenario) -> runs::PatchRatings {
             })
     };
     runs::PatchRatings {
-        actuator_v: window(PatchRole::Actuator),
-        exciter_v: window(PatchRole::Disturbance),
+        actuator_v: window(Role::Actuator),
+        exciter_v: window(Role::Disturbance),
     }
 }
 
