@@ -4,7 +4,7 @@
 
 use std::f64::consts::TAU;
 
-use quell_dynamics::{DynamicsError, RayleighCoefficients};
+use quell_dynamics::{DynamicsError, IntegratorConfig, RayleighCoefficients};
 
 /// Structural damping of the FE model.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -98,35 +98,31 @@ pub enum RayleighSplit {
 pub struct Simulation {
     /// Simulated time \[s\], > 0.
     pub duration_s: f64,
-    /// Output (sampling) time step \[s\], in (0, `duration_s`] (default
-    /// [`Simulation::DEFAULT_DT_S`]).
+    /// Output (sampling) time step \[s\], in (0, `duration_s`] (default: the integrator's step,
+    /// 1 ms, the DAQ's sampling period).
     pub dt_s: f64,
     /// Spectral radius at infinite frequency of the generalized-α integrator, in [0, 1]
-    /// (default [`Simulation::DEFAULT_RHO_INF`]).
+    /// (default: the integrator's, 0.9).
     pub rho_inf: f64,
-    /// Integrator steps per output step, ≥ 1 (default 1).
+    /// Integrator steps per output step, ≥ 1 (default: the integrator's, 1).
     pub substeps: usize,
     /// The state at t = 0.
     pub initial: InitialCondition,
 }
 
 impl Simulation {
-    /// Default `dt_s`: 1 ms, the DAQ's sampling period.
-    pub const DEFAULT_DT_S: f64 = 0.001;
-    /// Default `rho_inf` (as quell-dynamics' integrator default).
-    pub const DEFAULT_RHO_INF: f64 = 0.9;
-    /// Default `substeps`.
-    pub const DEFAULT_SUBSTEPS: usize = 1;
     /// Default mode number of [`InitialCondition::Mode`].
     pub const DEFAULT_MODE: usize = 1;
 
-    /// Defaults for every key but the duration.
+    /// Defaults for every key but the duration: the step, ρ∞ and substeps of
+    /// `quell_dynamics::IntegratorConfig::default`, starting at rest.
     pub fn with_duration(duration_s: f64) -> Self {
+        let integrator = IntegratorConfig::default();
         Self {
             duration_s,
-            dt_s: Self::DEFAULT_DT_S,
-            rho_inf: Self::DEFAULT_RHO_INF,
-            substeps: Self::DEFAULT_SUBSTEPS,
+            dt_s: integrator.step_s,
+            rho_inf: integrator.rho_inf,
+            substeps: integrator.substeps,
             initial: InitialCondition::Rest,
         }
     }

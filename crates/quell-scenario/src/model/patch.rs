@@ -4,6 +4,8 @@
 //! the values the scenario overrides; the FE conversion resolves the rest. Role and side are the
 //! model's own (`quell_fem::piezo::Role`, `Side`).
 
+use quell_fem::piezo::MFC_P1_VOLTAGE_WINDOW_V;
+
 use super::TimeFunction;
 
 /// What a patch is used for, and the face of the panel it is bonded to: the model's own types,
@@ -43,9 +45,9 @@ pub struct Patch {
 
 impl Patch {
     /// Default `min_voltage_v`: the MFC P1 rating, −500 V.
-    pub const DEFAULT_MIN_VOLTAGE_V: f64 = -500.0;
+    pub const DEFAULT_MIN_VOLTAGE_V: f64 = MFC_P1_VOLTAGE_WINDOW_V[0];
     /// Default `max_voltage_v`: the MFC P1 rating, +1500 V.
-    pub const DEFAULT_MAX_VOLTAGE_V: f64 = 1500.0;
+    pub const DEFAULT_MAX_VOLTAGE_V: f64 = MFC_P1_VOLTAGE_WINDOW_V[1];
     /// Default `angle_deg`.
     pub const DEFAULT_ANGLE_DEG: f64 = 0.0;
 }

@@ -8,7 +8,7 @@
 use quell_rig::rig::{
     AmplifierConfig, DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, PidGains, RolloffSpec,
 };
-use quell_rig::tuning::{GaConfig, LoopLimits};
+use quell_rig::tuning::{GaConfig, InitialPidConfig, LoopLimits};
 
 /// All study settings (every table optional).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -279,14 +279,17 @@ pub struct TuningSettings {
 }
 
 impl Default for TuningSettings {
+    /// The paper's tuning; the initial PID's margin and ratios are the rig's
+    /// ([`InitialPidConfig::default`]).
     fn default() -> Self {
+        let initial = InitialPidConfig::default();
         Self {
             ga: GaConfig::default(),
             loop_limits: LoopLimits::default(),
             rolloff: None,
-            phase_margin_deg: 60.0,
-            filter_ratio: 10.0,
-            integral_ratio: 10.0,
+            phase_margin_deg: initial.phase_margin_deg,
+            filter_ratio: initial.filter_ratio,
+            integral_ratio: initial.integral_ratio,
             excite_cycles: 5,
             decay_s: None,
             confirm: true,

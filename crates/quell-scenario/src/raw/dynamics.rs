@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{DampingTag, JointTag, Word};
+use super::{DampingTag, JointTag, TimeTag, Word};
 use crate::model::{Damping, InitialCondition, Joint, JointKind, Simulation, TimeFunction};
 
 /// `[[joints]]`.
@@ -155,7 +155,7 @@ impl From<&Simulation> for RawSimulation {
 impl From<&TimeFunction> for RawTime {
     fn from(t: &TimeFunction) -> Self {
         let mut raw = RawTime {
-            kind: t.as_str().to_owned(),
+            kind: TimeTag::of(t).word().to_owned(),
             ..RawTime::default()
         };
         match t {

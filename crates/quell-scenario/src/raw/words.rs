@@ -1,5 +1,6 @@
 //! The words of the file format: how each closed choice is spelled in a scenario file, and for
-//! each kind-tagged table (`[[loads]]`, `[[joints]]`, `[damping]`) which keys each `kind` takes.
+//! each kind-tagged table (`[[loads]]`, `[[joints]]`, `[damping]`, a load's `time`) which keys
+//! each `kind` takes.
 //! The choices are the model's own types (`quell_fem::spec::Edge`, `SupportKind`, `JointKind`,
 //! `quell_fem::piezo::Role`, `Side`); this module only spells them, once: parsing, the error
 //! messages' lists of accepted spellings and serialisation all read [`Word`].
@@ -7,7 +8,7 @@
 use quell_fem::piezo::{Role, Side};
 use quell_fem::spec::{Edge, JointKind, SupportKind};
 
-use crate::model::{Damping, LoadKind, RayleighSplit};
+use crate::model::{Damping, LoadKind, RayleighSplit, TimeFunction};
 
 /// A closed set of values with one spelling each in a scenario file.
 pub(crate) trait Word: Copy + 'static {
@@ -230,6 +231,47 @@ impl Tag for DampingTag {
     }
 }
 
+/// The `kind` of a load's `time` table, in the order of `quell_fem`'s own spellings
+/// ([`TimeFunction::NAMES`], which it reads).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum TimeTag {
+    Constant,
+    Step,
+    Sine,
+    Table,
+}
+
+impl Word for TimeTag {
+    const ALL: &'static [Self] = &[TimeTag::Constant, TimeTag::Step, TimeTag::Sine, TimeTag::Table];
+    fn word(self) -> &'static str {
+        TimeFunction::NAMES[self as usize]
+    }
+}
+
+impl TimeTag {
+    /// The tag of a time function.
+    pub fn of(function: &TimeFunction) -> Self {
+        match function {
+            TimeFunction::Constant => TimeTag::Constant,
+            TimeFunction::Step { .. } => TimeTag::Step,
+            TimeFunction::Sine { .. } => TimeTag::Sine,
+            TimeFunction::Table { .. } => TimeTag::Table,
+        }
+    }
+}
+
+impl Tag for TimeTag {
+    const ITEMS: &'static str = "time functions";
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            TimeTag::Constant => &["kind"],
+            TimeTag::Step => &["kind", "start_s"],
+            TimeTag::Sine => &["kind", "frequency_hz", "phase_deg", "start_s"],
+            TimeTag::Table => &["kind", "t_s", "factor"],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -255,5 +297,27 @@ mod tests {
         round_trip::<LoadTag>();
         round_trip::<JointTag>();
         round_trip::<DampingTag>();
+        round_trip::<TimeTag>();
+    }
+
+    #[test]
+    fn time_tags_spell_as_the_model() {
+        let each = [
+            TimeFunction::Constant,
+            TimeFunction::Step { start_s: 0.0 },
+            TimeFunction::Sine {
+                frequency_hz: 1.0,
+                phase_deg: 0.0,
+                start_s: 0.0,
+            },
+            TimeFunction::Table {
+                t_s: vec![0.0, 1.0],
+                factor: vec![1.0, 1.0],
+            },
+        ];
+        assert_eq!(each.len(), TimeTag::ALL.len());
+        for f in &each {
+            assert_eq!(TimeTag::of(f).word(), f.as_str());
+        }
     }
 }

@@ -37,11 +37,7 @@ pub(super) fn probes(
     let mut out: Vec<Probe> = Vec::with_capacity(raw.len());
     for (i, p) in raw.into_iter().enumerate() {
         let base = format!("probes[{i}]");
-        let name_path = format!("{base}.name");
-        c.name(&name_path, &p.name)?;
-        c.unique(&name_path, &p.name, out.iter().map(|p| p.name.as_str()), |j| {
-            format!("probes[{j}].name")
-        })?;
+        c.item_name("probes", i, &p.name, out.iter().map(|p| p.name.as_str()))?;
         let on = panel(c, &format!("{base}.panel"), &p.panel, panels)?;
         let at_m = point(c, &format!("{base}.at_m"), p.at_m, on)?;
         out.push(Probe {

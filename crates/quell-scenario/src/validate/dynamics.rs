@@ -148,7 +148,8 @@ pub(super) fn simulation(
         return Ok(None);
     };
     let duration_s = c.positive("simulation.duration_s", s.duration_s)?;
-    let dt_s = c.positive("simulation.dt_s", s.dt_s.unwrap_or(Simulation::DEFAULT_DT_S))?;
+    let defaults = Simulation::with_duration(duration_s);
+    let dt_s = c.positive("simulation.dt_s", s.dt_s.unwrap_or(defaults.dt_s))?;
     if dt_s > duration_s {
         return Err(c.invalid(
             "simulation.dt_s",
@@ -160,10 +161,7 @@ pub(super) fn simulation(
             },
         ));
     }
-    let rho_inf = c.finite(
-        "simulation.rho_inf",
-        s.rho_inf.unwrap_or(Simulation::DEFAULT_RHO_INF),
-    )?;
+    let rho_inf = c.finite("simulation.rho_inf", s.rho_inf.unwrap_or(defaults.rho_inf))?;
     if !(0.0..=1.0).contains(&rho_inf) {
         return Err(c.invalid(
             "simulation.rho_inf",
@@ -175,10 +173,7 @@ pub(super) fn simulation(
             },
         ));
     }
-    let substeps = c.count(
-        "simulation.substeps",
-        s.substeps.unwrap_or(Simulation::DEFAULT_SUBSTEPS),
-    )?;
+    let substeps = c.count("simulation.substeps", s.substeps.unwrap_or(defaults.substeps))?;
     Ok(Some(Simulation {
         duration_s,
         dt_s,

@@ -19,11 +19,7 @@ pub(super) fn joints(
     let mut out: Vec<Joint> = Vec::with_capacity(raw.len());
     for (i, j) in raw.into_iter().enumerate() {
         let base = format!("joints[{i}]");
-        let name_path = format!("{base}.name");
-        c.name(&name_path, &j.name)?;
-        c.unique(&name_path, &j.name, out.iter().map(|j| j.name.as_str()), |k| {
-            format!("joints[{k}].name")
-        })?;
+        c.item_name("joints", i, &j.name, out.iter().map(|j| j.name.as_str()))?;
         out.push(joint(c, &base, j, panels)?);
     }
     Ok(out)

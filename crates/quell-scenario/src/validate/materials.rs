@@ -15,11 +15,7 @@ pub(super) fn materials(c: &Checker<'_>, raw: Vec<RawMaterial>) -> Result<Vec<Ma
     let mut out: Vec<Material> = Vec::with_capacity(raw.len());
     for (i, m) in raw.into_iter().enumerate() {
         let base = format!("materials[{i}]");
-        let name_path = format!("{base}.name");
-        c.name(&name_path, &m.name)?;
-        c.unique(&name_path, &m.name, out.iter().map(|m| m.name.as_str()), |j| {
-            format!("materials[{j}].name")
-        })?;
+        c.item_name("materials", i, &m.name, out.iter().map(|m| m.name.as_str()))?;
         let density_kg_m3 = c.positive(&format!("{base}.density_kg_m3"), m.density_kg_m3)?;
         let elasticity = elasticity(c, &base, &m)?;
         out.push(Material {

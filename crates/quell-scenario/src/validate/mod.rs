@@ -222,6 +222,20 @@ impl Checker<'_> {
         }
     }
 
+    /// `Ok` if the name of item `i` of the array `table` (`panels`) is not empty and not the
+    /// name of an `earlier` item.
+    fn item_name<'n>(
+        &self,
+        table: &str,
+        i: usize,
+        name: &str,
+        earlier: impl IntoIterator<Item = &'n str>,
+    ) -> Result<(), ScenarioError> {
+        let path = format!("{table}[{i}].name");
+        self.name(&path, name)?;
+        self.unique(&path, name, earlier, |j| format!("{table}[{j}].name"))
+    }
+
     /// `Ok` if `name` (at `path`) is not among the `earlier` ones (at `earlier_path(i)`).
     fn unique<'n>(
         &self,

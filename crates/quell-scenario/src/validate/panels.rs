@@ -22,11 +22,7 @@ pub(super) fn panels(
     let mut out: Vec<Panel> = Vec::with_capacity(raw.len());
     for (i, p) in raw.into_iter().enumerate() {
         let base = format!("panels[{i}]");
-        let name_path = format!("{base}.name");
-        c.name(&name_path, &p.name)?;
-        c.unique(&name_path, &p.name, out.iter().map(|p| p.name.as_str()), |j| {
-            format!("panels[{j}].name")
-        })?;
+        c.item_name("panels", i, &p.name, out.iter().map(|p| p.name.as_str()))?;
         let panel = panel(c, &base, p, materials)?;
         out.push(panel);
     }

@@ -24,11 +24,7 @@ pub(super) fn patches(
     let mut out: Vec<Patch> = Vec::with_capacity(raw.len());
     for (i, p) in raw.into_iter().enumerate() {
         let base = format!("patches[{i}]");
-        let name_path = format!("{base}.name");
-        c.name(&name_path, &p.name)?;
-        c.unique(&name_path, &p.name, out.iter().map(|p| p.name.as_str()), |j| {
-            format!("patches[{j}].name")
-        })?;
+        c.item_name("patches", i, &p.name, out.iter().map(|p| p.name.as_str()))?;
         out.push(patch(c, &base, p, panels, materials)?);
     }
     Ok(out)

@@ -2,46 +2,19 @@
 //! frequency, and tables of at least two strictly increasing times with one factor each.
 
 use super::Checker;
-use crate::error::{Problem, ScenarioError, number, numbers, string};
+use crate::error::{Problem, ScenarioError, number, numbers};
 use crate::model::TimeFunction;
-use crate::raw::RawTime;
-
-/// Each time-function kind with every key it takes.
-const TIME_KEYS: [(&str, &[&str]); 4] = [
-    ("constant", &["kind"]),
-    ("step", &["kind", "start_s"]),
-    ("sine", &["kind", "frequency_hz", "phase_deg", "start_s"]),
-    ("table", &["kind", "t_s", "factor"]),
-];
+use crate::raw::{RawTime, TimeTag};
 
 /// The time function written at `base` (e.g. `loads[2].time`).
 pub(super) fn function(c: &Checker<'_>, base: &str, t: RawTime) -> Result<TimeFunction, ScenarioError> {
     let path = |key: &str| format!("{base}.{key}");
-    let (kind, allowed) = TIME_KEYS.into_iter().find(|(k, _)| *k == t.kind).ok_or_else(|| {
-        c.invalid(
-            &path("kind"),
-            string(&t.kind),
-            Problem::UnknownChoice {
-                expected: TimeFunction::NAMES.to_vec(),
-            },
-        )
-    })?;
-    if let Some((key, value)) = present(&t).into_iter().find(|(k, _)| !allowed.contains(k)) {
-        return Err(c.invalid(
-            &path(key),
-            value,
-            Problem::NotForKind {
-                kind,
-                item: "time functions",
-                allowed,
-            },
-        ));
-    }
+    let kind = c.tag::<TimeTag>(base, &t.kind, present(&t))?;
     let start_s = || c.finite(&path("start_s"), t.start_s.unwrap_or(0.0));
     Ok(match kind {
-        "constant" => TimeFunction::Constant,
-        "step" => TimeFunction::Step { start_s: start_s()? },
-        "sine" => TimeFunction::Sine {
+        TimeTag::Constant => TimeFunction::Constant,
+        TimeTag::Step => TimeFunction::Step { start_s: start_s()? },
+        TimeTag::Sine => TimeFunction::Sine {
             frequency_hz: c.positive(
                 &path("frequency_hz"),
                 t.frequency_hz
@@ -50,7 +23,7 @@ pub(super) fn function(c: &Checker<'_>, base: &str, t: RawTime) -> Result<TimeFu
             phase_deg: c.finite(&path("phase_deg"), t.phase_deg.unwrap_or(0.0))?,
             start_s: start_s()?,
         },
-        _ => table(c, base, t)?,
+        TimeTag::Table => table(c, base, t)?,
     })
 }
 
@@ -93,15 +66,4 @@ fn present(t: &RawTime) -> Vec<(&'static str, String)> {
     .into_iter()
     .filter_map(|(k, v)| v.map(|v| (k, v)))
     .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_time_kind_has_its_keys() {
-        let names: Vec<&str> = TIME_KEYS.iter().map(|(k, _)| *k).collect();
-        assert_eq!(names, TimeFunction::NAMES);
-    }
 }
