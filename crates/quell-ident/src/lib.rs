@@ -19,6 +19,6 @@ mod two_point;
 
 pub use error::{ErrorKind, IdentError};
 pub use free_decay::{DecayPeak, FreeDecay, FreeDecayConfig, Polarity, identify_free_decay};
-pub use modal::{ModalConfig, Mode, identify_modes};
+pub use modal::{DampedMode, PencilConfig, identify_modes};
 pub use second_order::SecondOrder;
 pub use two_point::{TwoPoint, two_point_decrement};

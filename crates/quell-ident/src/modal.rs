@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 
 /// Settings of [`identify_modes`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ModalConfig {
+pub struct PencilConfig {
     /// Number of oscillating modes sought (default 2).
     pub modes: usize,
     /// Extra real poles in the model order (default 1, for the offset left after the mean is
@@ -26,7 +26,7 @@ pub struct ModalConfig {
     pub pencil_fraction: f64,
 }
 
-impl Default for ModalConfig {
+impl Default for PencilConfig {
     fn default() -> Self {
         Self {
             modes: 2,
@@ -39,7 +39,7 @@ impl Default for ModalConfig {
 
 /// One identified mode, x(t) ≈ amplitude·e^(−ζωₙt)·cos(ω_d t + phase).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mode {
+pub struct DampedMode {
     /// Damped frequency ω_d/2π \[Hz\].
     pub frequency_hz: f64,
     /// Undamped natural frequency ωₙ [rad/s].
@@ -53,7 +53,11 @@ pub struct Mode {
 }
 
 /// Oscillating modes of `x` sampled at `sample_rate_hz`, sorted by frequency.
-pub fn identify_modes(x: &[f64], sample_rate_hz: f64, config: &ModalConfig) -> Result<Vec<Mode>, IdentError> {
+pub fn identify_modes(
+    x: &[f64],
+    sample_rate_hz: f64,
+    config: &PencilConfig,
+) -> Result<Vec<DampedMode>, IdentError> {
     if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
         return Err(IdentError::InvalidParameter {
             name: "sample_rate_hz",
@@ -125,7 +129,7 @@ fn not_converged(what: &str) -> IdentError {
 
 /// Linear least squares of offset + Σ e^(−σt)(aᵢcos ωt + bᵢsin ωt) on the full-rate record;
 /// `modes` holds (ln|z|/Δt = −σ, ω_d).
-fn amplitudes(y: &[f64], fs: f64, modes: &[(f64, f64)]) -> Result<Vec<Mode>, IdentError> {
+fn amplitudes(y: &[f64], fs: f64, modes: &[(f64, f64)]) -> Result<Vec<DampedMode>, IdentError> {
     let cols = 1 + 2 * modes.len();
     let basis = DMatrix::from_fn(y.len(), cols, |i, c| {
         let t = i as f64 / fs;
@@ -151,7 +155,7 @@ fn amplitudes(y: &[f64], fs: f64, modes: &[(f64, f64)]) -> Result<Vec<Mode>, Ide
         .map(|(m, &(s, w))| {
             let (a, b) = (coef[1 + 2 * m], coef[2 + 2 * m]);
             let wn = w.hypot(s);
-            Mode {
+            DampedMode {
                 frequency_hz: w / (2.0 * PI),
                 natural_frequency_rad_s: wn,
                 damping_ratio: -s / wn,

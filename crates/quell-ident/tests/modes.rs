@@ -1,6 +1,6 @@
 //! Matrix-pencil identification of two modes from one synthetic free decay.
 
-use quell_ident::{ModalConfig, identify_modes};
+use quell_ident::{PencilConfig, identify_modes};
 use quell_signal::white_noise;
 use std::f64::consts::PI;
 
@@ -32,7 +32,7 @@ fn record(modes: &[(f64, f64, f64, f64)], offset: f64, noise: f64, seconds: f64,
 fn clean_two_mode_record_is_recovered_exactly() {
     let truth = [(1.0, 2.688, 0.023, 0.3), (0.3, 7.7, 0.012, -1.0)];
     let x = record(&truth, 0.5, 0.0, 8.0, 0);
-    let modes = identify_modes(&x, FS, &ModalConfig::default()).unwrap();
+    let modes = identify_modes(&x, FS, &PencilConfig::default()).unwrap();
     assert_eq!(modes.len(), 2);
     for (m, &(a, f, z, p)) in modes.iter().zip(&truth) {
         assert!((m.frequency_hz / f - 1.0).abs() < 1e-6, "{m:?}");
@@ -50,7 +50,7 @@ fn noisy_two_mode_record_gives_both_modes() {
     let truth = [(1.0, 2.688, 0.023, 0.3), (0.3, 7.7, 0.012, -1.0)];
     for seed in 1..=4 {
         let x = record(&truth, 0.5, 0.02, 8.0, seed);
-        let modes = identify_modes(&x, FS, &ModalConfig::default()).unwrap();
+        let modes = identify_modes(&x, FS, &PencilConfig::default()).unwrap();
         println!("seed {seed}: {modes:?}");
         assert_eq!(modes.len(), 2);
         let (m1, m2) = (modes[0], modes[1]);

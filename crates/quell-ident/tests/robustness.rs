@@ -2,7 +2,7 @@
 //! degenerate signals.
 
 use quell_ident::record::{Format, parse_record};
-use quell_ident::{FreeDecayConfig, ModalConfig, identify_free_decay, identify_modes};
+use quell_ident::{FreeDecayConfig, PencilConfig, identify_free_decay, identify_modes};
 use quell_signal::white_noise;
 
 /// Deterministic pseudo-random bytes (64-bit LCG, Knuth's MMIX constants).
@@ -49,10 +49,10 @@ fn identification_survives_degenerate_signals() {
     cases.push((0..1000).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect());
     for x in &cases {
         let _ = identify_free_decay(x, 1000.0, &config);
-        let _ = identify_modes(x, 1000.0, &ModalConfig::default());
+        let _ = identify_modes(x, 1000.0, &PencilConfig::default());
     }
     for fs in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         assert!(identify_free_decay(&cases[30], fs, &config).is_err());
-        assert!(identify_modes(&cases[30], fs, &ModalConfig::default()).is_err());
+        assert!(identify_modes(&cases[30], fs, &PencilConfig::default()).is_err());
     }
 }

@@ -15,7 +15,9 @@ use std::f64::consts::TAU;
 
 use quell_control::poly::C64;
 use quell_rig::plant::{ModalModel, ModeSpec};
-use quell_rig::rig::{Calibration, ControllerSpec, Feedback, RigConfig, analyze_controller, loop_plant};
+use quell_rig::rig::{
+    ControllerSpec, Feedback, RigConfig, SensorCalibration, analyze_controller, loop_plant,
+};
 
 const F_HZ: f64 = 2.36;
 const ZETA: f64 = 0.023;
@@ -48,7 +50,7 @@ fn mfc_path_has_the_divider_high_pass_and_the_calibration() {
     let config = RigConfig {
         feedback: Feedback::Mfc {
             sensor: 0,
-            calibration: Calibration {
+            calibration: SensorCalibration {
                 mm_per_v: 3.0,
                 measured_mm_per_v: 3.0,
                 phase_deg: 0.0,

@@ -9,7 +9,7 @@ use quell_control::controller::{OutputLimits, VelocityFeedback, VelocityFeedback
 use quell_rig::plant::{ModeSpec, Plant, PlantChannels, PlantError, StateSpacePlant};
 use quell_rig::protocol::{TestKind, run_test};
 use quell_rig::rig::{
-    CalibrationConfig, DaqConfig, LaserConfig, MfcSensorConfig, ModalCoupling, Rig, RigConfig,
+    DaqConfig, LaserConfig, MfcSensorConfig, ModalCoupling, Rig, RigConfig, SensorCalibrationConfig,
     calibrate_sensor, quantize,
 };
 
@@ -239,7 +239,7 @@ fn the_sensor_calibration_gives_laser_millimetres_per_volt() {
     let coupling = ModalCoupling {
         sensor_v_per_m: 200.0,
     };
-    let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
+    let cal = calibrate_sensor(&mut rig, 0, coupling, &SensorCalibrationConfig::default()).unwrap();
     let (g, lead) = chain_by_hand(2.36);
     let expected = 1000.0 / (200.0 * g);
     eprintln!(
@@ -264,7 +264,7 @@ fn a_sensor_that_reads_inverted_gets_a_negative_scale_whatever_its_phase() {
     let coupling = ModalCoupling {
         sensor_v_per_m: -200.0,
     };
-    let cal = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap();
+    let cal = calibrate_sensor(&mut rig, 0, coupling, &SensorCalibrationConfig::default()).unwrap();
     let (g, lead) = chain_by_hand(2.36);
     let expected = -1000.0 / (200.0 * g);
     assert!((cal.mm_per_v / expected - 1.0).abs() < 1e-12);
@@ -276,7 +276,7 @@ fn a_sensor_that_reads_inverted_gets_a_negative_scale_whatever_its_phase() {
 fn a_sensor_the_model_says_cannot_see_the_mode_is_refused() {
     let mut rig = one_mode_rig(0.0);
     let coupling = ModalCoupling { sensor_v_per_m: 0.0 };
-    let err = calibrate_sensor(&mut rig, 0, coupling, &CalibrationConfig::default()).unwrap_err();
+    let err = calibrate_sensor(&mut rig, 0, coupling, &SensorCalibrationConfig::default()).unwrap_err();
     assert!(
         err.to_string()
             .contains("sensor 1 does not see the calibration mode"),

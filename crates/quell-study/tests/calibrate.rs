@@ -13,7 +13,7 @@
 use quell_scenario::{Scenario, Value, embedded};
 use quell_study::analysis::solve_modes;
 use quell_study::build::build_model;
-use quell_study::calibrate::{CalibrateError, Calibration, Target, calibrate};
+use quell_study::calibrate::{CalibrateError, ModelCalibration, Target, calibrate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -56,7 +56,7 @@ fn mode(k: usize, f: f64, extra: &str) -> String {
     format!("[[modes]]\nmode = {k}\nfrequency_hz = {f:?}\n{extra}\n")
 }
 
-fn fit(s: &Scenario, t: &Target) -> Result<Calibration, CalibrateError> {
+fn fit(s: &Scenario, t: &Target) -> Result<ModelCalibration, CalibrateError> {
     calibrate(s, t, "test", &mut |_| {})
 }
 
@@ -300,7 +300,7 @@ fn modes_listed_out_of_order_are_paired_by_their_shapes() {
     assert!(fit(&s, &t).unwrap().cost > 1e-3);
 }
 
-fn unidentifiable(result: Result<Calibration, CalibrateError>) -> (String, Vec<String>) {
+fn unidentifiable(result: Result<ModelCalibration, CalibrateError>) -> (String, Vec<String>) {
     match result {
         Err(CalibrateError::Unidentifiable { reason, parameters }) => (reason, parameters),
         Err(e) => panic!("another error: {e}"),

@@ -24,7 +24,7 @@ use crate::plant::{ConfigError, Plant};
 
 /// A sensor's scale to laser millimetres at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Calibration {
+pub struct SensorCalibration {
     /// Laser millimetres per sensor volt (as read by the DAQ), from the model: sign and scale
     /// of the calibration mode's coupling (see the module documentation).
     pub mm_per_v: f64,
@@ -47,7 +47,7 @@ pub struct ModalCoupling {
 
 /// Calibration run settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CalibrationConfig {
+pub struct SensorCalibrationConfig {
     /// Excitation cycles before the fitted window (default 40: the start-up transient, which
     /// decays as e^{−ζωt} and passes the high-pass with another phase, is then below 0.3 %).
     pub settle_cycles: usize,
@@ -55,7 +55,7 @@ pub struct CalibrationConfig {
     pub measure_cycles: usize,
 }
 
-impl Default for CalibrationConfig {
+impl Default for SensorCalibrationConfig {
     fn default() -> Self {
         Self {
             settle_cycles: 40,
@@ -72,8 +72,8 @@ pub fn calibrate_sensor<P: Plant>(
     rig: &mut Rig<P>,
     sensor: usize,
     coupling: ModalCoupling,
-    config: &CalibrationConfig,
-) -> Result<Calibration, RigError> {
+    config: &SensorCalibrationConfig,
+) -> Result<SensorCalibration, RigError> {
     let n_sensors = rig.plant().channels().sensors.len();
     if sensor >= n_sensors {
         return Err(ConfigError::new(
@@ -128,7 +128,7 @@ pub fn calibrate_sensor<P: Plant>(
     let lead = x_v.1.atan2(x_v.0) - x_mm.1.atan2(x_mm.0);
     let lead = (lead + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
     let (chain_gain, _) = rig.config().mfc_sensor.response(exciter.frequency_hz);
-    Ok(Calibration {
+    Ok(SensorCalibration {
         mm_per_v: 1e3 / (s_per_c * chain_gain),
         measured_mm_per_v: s_per_c.signum() * mag_mm / mag_v,
         phase_deg: lead.to_degrees(),

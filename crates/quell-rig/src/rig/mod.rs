@@ -30,7 +30,7 @@ mod loop_analysis;
 mod mfc;
 
 pub use amplifier::AmplifierConfig;
-pub use calibration::{Calibration, CalibrationConfig, ModalCoupling, calibrate_sensor};
+pub use calibration::{ModalCoupling, SensorCalibration, SensorCalibrationConfig, calibrate_sensor};
 pub use controller_spec::{ControllerKind, ControllerSpec, PidSpec, RolloffSpec};
 pub use daq::{DaqConfig, quantize};
 pub use error::RigError;
@@ -61,7 +61,7 @@ pub enum Feedback {
         /// Sensor index (0-based).
         sensor: usize,
         /// Its calibration against the laser.
-        calibration: Calibration,
+        calibration: SensorCalibration,
     },
 }
 

@@ -170,7 +170,7 @@ pub struct StaticResidual {
 
 /// The result of a calibration.
 #[derive(Debug, Clone, Serialize)]
-pub struct Calibration {
+pub struct ModelCalibration {
     /// The target's name.
     pub target: String,
     /// The fitted values.
@@ -208,7 +208,7 @@ pub fn calibrate(
     target: &Target,
     origin: &str,
     progress: &mut dyn FnMut(&Progress),
-) -> Result<Calibration, CalibrateError> {
+) -> Result<ModelCalibration, CalibrateError> {
     let (parameters, starts) = resolve(scenario, target, origin)?;
     let probe_names = shape_probes(target);
     let model_probes = scenario_probe_indices(scenario, &probe_names)?;
@@ -362,7 +362,7 @@ pub fn calibrate(
             model_zeta: at.zeta[*k],
         })
         .collect();
-    Ok(Calibration {
+    Ok(ModelCalibration {
         target: target.name.clone(),
         parameters,
         correlation,
@@ -645,7 +645,7 @@ fn covariance(target: &Target, at: &solver::Evaluation) -> (Option<DMatrix<f64>>
     )
 }
 
-impl Calibration {
+impl ModelCalibration {
     /// The updated scenario as TOML, headed by comments saying what was fitted (the
     /// original's comments are not kept: `Scenario::to_toml_string`).
     pub fn updated_toml(&self, scenario_origin: &str, target_origin: &str) -> String {

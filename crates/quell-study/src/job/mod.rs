@@ -260,7 +260,7 @@ fn calibrate(
     reduced: &ReducedModel,
     laser_probe: &str,
     settings: &Settings,
-) -> Result<Option<quell_rig::rig::Calibration>, JobError> {
+) -> Result<Option<quell_rig::rig::SensorCalibration>, JobError> {
     if rig.plant().channels().sensors.is_empty() {
         return Ok(None);
     }

@@ -8,7 +8,7 @@ use serde::{Serialize, Serializer};
 
 use crate::placement::PanelDensity;
 use quell_rig::protocol::{Comparison, Spectra, TestKind, TestMetrics, TestRecord};
-use quell_rig::rig::{Calibration, ControllerSpec, LoopSummary, PidSpec, RigConfig};
+use quell_rig::rig::{ControllerSpec, LoopSummary, PidSpec, RigConfig, SensorCalibration};
 use quell_rig::tuning::{GaResult, IdentifiedMode};
 
 /// Everything the study found.
@@ -25,7 +25,7 @@ pub struct StudyResult {
     /// The identified first mode (ζ, f, H(s)).
     pub identified: IdentifiedMode,
     /// The MFC sensor's calibration against the laser (first sensor, or the feedback sensor).
-    pub calibration: Option<Calibration>,
+    pub calibration: Option<SensorCalibration>,
     /// Controllers and their parameters.
     pub controllers: Controllers,
     /// The GA: objective values, convergence history.

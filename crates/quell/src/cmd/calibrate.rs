@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use anyhow::{Context, anyhow};
 use quell_study::calibrate::target::{embedded, embedded_names};
-use quell_study::calibrate::{Calibration, Target, calibrate};
+use quell_study::calibrate::{ModelCalibration, Target, calibrate};
 
 use crate::exit::{Failure, Outcome};
 
@@ -110,7 +110,7 @@ pub fn run(args: Args) -> Outcome {
     }
 }
 
-fn text_summary(fit: &Calibration, wall_s: f64) -> String {
+fn text_summary(fit: &ModelCalibration, wall_s: f64) -> String {
     let mut s = format!(
         "calibrated against \"{}\": {} steps, {} evaluations ({} eigen-solutions, {} static solutions, {} model builds) in {:.2} s\n",
         fit.target,

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 use anyhow::anyhow;
 use quell_ident::record::{ChannelSelector, Format, parse_record};
 use quell_ident::{
-    ErrorKind, FreeDecay, FreeDecayConfig, IdentError, ModalConfig, Mode, Polarity, SecondOrder, TwoPoint,
-    identify_free_decay, identify_modes, two_point_decrement,
+    DampedMode, ErrorKind, FreeDecay, FreeDecayConfig, IdentError, PencilConfig, Polarity, SecondOrder,
+    TwoPoint, identify_free_decay, identify_modes, two_point_decrement,
 };
 use serde_json::{Value, json};
 
@@ -152,9 +152,9 @@ fn run_file(path: &Path, args: &Args) -> Outcome {
             identify_modes(
                 samples,
                 sample_rate_hz,
-                &ModalConfig {
+                &PencilConfig {
                     modes: n,
-                    ..ModalConfig::default()
+                    ..PencilConfig::default()
                 },
             )
             .map_err(|e| failure(e, context.clone()))?,
@@ -235,7 +235,7 @@ fn decay_json(d: &FreeDecay) -> Value {
     })
 }
 
-fn mode_json(m: &Mode) -> Value {
+fn mode_json(m: &DampedMode) -> Value {
     json!({
         "frequency_hz": m.frequency_hz,
         "natural_frequency_rad_s": m.natural_frequency_rad_s,
@@ -251,7 +251,7 @@ fn print_table(
     fs: f64,
     samples: usize,
     d: &FreeDecay,
-    modes: Option<&[Mode]>,
+    modes: Option<&[DampedMode]>,
     warnings: &[String],
 ) {
     println!("{file}: channel {channel:?}, {samples} samples at {fs} Hz");
