@@ -146,20 +146,6 @@ pub enum InitialCondition {
     },
 }
 
-impl InitialCondition {
-    /// The spellings of `initial` accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["rest", "release", "mode"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            InitialCondition::Rest => "rest",
-            InitialCondition::Release => "release",
-            InitialCondition::Mode { .. } => "mode",
-        }
-    }
-}
-
 /// A dimensionless factor f(t) multiplying a load: the model's own description (constant,
 /// step, sine, table), read from a load's `time` table.
 pub use quell_fem::time_function::TimeFunction;

@@ -131,19 +131,6 @@ pub enum PatchElectrode {
     },
 }
 
-impl PatchElectrode {
-    /// The spellings of `electrode` accepted in a scenario file.
-    pub const NAMES: &'static [&'static str] = &["interdigitated", "through-thickness"];
-
-    /// The spelling used in scenario files.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            PatchElectrode::Interdigitated { .. } => "interdigitated",
-            PatchElectrode::ThroughThickness { .. } => "through-thickness",
-        }
-    }
-}
-
 /// A voltage on a patch's electrodes (`[[loads]]` of kind `voltage`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct VoltageLoad {

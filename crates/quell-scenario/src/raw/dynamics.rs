@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{DampingTag, JointTag, TimeTag, Word};
+use super::{DampingTag, InitialTag, JointTag, TimeTag, Word};
 use crate::model::{Damping, InitialCondition, Joint, JointKind, Simulation, TimeFunction};
 
 /// `[[joints]]`.
@@ -141,7 +141,7 @@ impl From<&Simulation> for RawSimulation {
             dt_s: Some(s.dt_s),
             rho_inf: Some(s.rho_inf),
             substeps: Some(s.substeps),
-            initial: Some(s.initial.as_str().to_owned()),
+            initial: Some(InitialTag::of(&s.initial).word().to_owned()),
             ..RawSimulation::default()
         };
         if let InitialCondition::Mode { mode, velocity_m_s } = s.initial {

@@ -26,7 +26,7 @@ pub(super) use study::{
     RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
     RawTest, RawTuning,
 };
-pub(crate) use words::{DampingTag, JointTag, LoadTag, Tag, TimeTag, Word};
+pub(crate) use words::{DampingTag, ElectrodeTag, InitialTag, JointTag, LoadTag, Tag, TimeTag, Word};
 
 use crate::model::{Elasticity, LoadKind, Scenario, TimeFunction, VoltageLoad};
 

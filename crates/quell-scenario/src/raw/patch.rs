@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Word;
+use super::{ElectrodeTag, Word};
 use crate::model::{Patch, PatchElectrode, PatchKind};
 
 /// `[[patches]]`: `kind` (and for `custom`, `electrode`) decide which keys are required.
@@ -74,7 +74,7 @@ impl From<&Patch> for RawPatch {
                 raw.material = Some(c.material.clone());
                 raw.thickness_m = Some(c.thickness_m);
                 raw.capacitance_f = Some(c.capacitance_f);
-                raw.electrode = Some(c.electrode.as_str().to_owned());
+                raw.electrode = Some(ElectrodeTag::of(&c.electrode).word().to_owned());
                 match c.electrode {
                     PatchElectrode::Interdigitated {
                         d33_m_per_v,

@@ -8,7 +8,7 @@
 use quell_fem::piezo::{Role, Side};
 use quell_fem::spec::{Edge, JointKind, SupportKind};
 
-use crate::model::{Damping, LoadKind, RayleighSplit, TimeFunction};
+use crate::model::{Damping, InitialCondition, LoadKind, PatchElectrode, RayleighSplit, TimeFunction};
 
 /// A closed set of values with one spelling each in a scenario file.
 pub(crate) trait Word: Copy + 'static {
@@ -272,6 +272,63 @@ impl Tag for TimeTag {
     }
 }
 
+/// The `electrode` of a custom patch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ElectrodeTag {
+    Interdigitated,
+    ThroughThickness,
+}
+
+impl Word for ElectrodeTag {
+    const ALL: &'static [Self] = &[ElectrodeTag::Interdigitated, ElectrodeTag::ThroughThickness];
+    fn word(self) -> &'static str {
+        match self {
+            ElectrodeTag::Interdigitated => "interdigitated",
+            ElectrodeTag::ThroughThickness => "through-thickness",
+        }
+    }
+}
+
+impl ElectrodeTag {
+    /// The tag of a custom patch's electrodes.
+    pub fn of(electrode: &PatchElectrode) -> Self {
+        match electrode {
+            PatchElectrode::Interdigitated { .. } => ElectrodeTag::Interdigitated,
+            PatchElectrode::ThroughThickness { .. } => ElectrodeTag::ThroughThickness,
+        }
+    }
+}
+
+/// The `initial` condition of `[simulation]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum InitialTag {
+    Rest,
+    Release,
+    Mode,
+}
+
+impl Word for InitialTag {
+    const ALL: &'static [Self] = &[InitialTag::Rest, InitialTag::Release, InitialTag::Mode];
+    fn word(self) -> &'static str {
+        match self {
+            InitialTag::Rest => "rest",
+            InitialTag::Release => "release",
+            InitialTag::Mode => "mode",
+        }
+    }
+}
+
+impl InitialTag {
+    /// The tag of an initial condition.
+    pub fn of(initial: &InitialCondition) -> Self {
+        match initial {
+            InitialCondition::Rest => InitialTag::Rest,
+            InitialCondition::Release => InitialTag::Release,
+            InitialCondition::Mode { .. } => InitialTag::Mode,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -298,6 +355,8 @@ mod tests {
         round_trip::<JointTag>();
         round_trip::<DampingTag>();
         round_trip::<TimeTag>();
+        round_trip::<ElectrodeTag>();
+        round_trip::<InitialTag>();
     }
 
     #[test]

@@ -7,7 +7,7 @@
 use super::Checker;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Analysis, Damping, InitialCondition, RayleighSplit, Simulation};
-use crate::raw::{DampingTag, RawDamping, RawSimulation, Word};
+use crate::raw::{DampingTag, InitialTag, RawDamping, RawSimulation, Word};
 
 const FORMS_HINT: &str = "give zeta and frequency_hz (a damping ratio at a frequency) or \
                           alpha_per_s and beta_s (the coefficients)";
@@ -188,17 +188,11 @@ fn initial(
     s: &RawSimulation,
     analysis: &Analysis,
 ) -> Result<InitialCondition, ScenarioError> {
-    let name = s.initial.as_deref().unwrap_or("rest");
-    if !InitialCondition::NAMES.contains(&name) {
-        return Err(c.invalid(
-            "simulation.initial",
-            string(name),
-            Problem::UnknownChoice {
-                expected: InitialCondition::NAMES.to_vec(),
-            },
-        ));
-    }
-    if name != "mode" {
+    let kind = match &s.initial {
+        Some(name) => c.word("simulation.initial", name)?,
+        None => InitialTag::of(&InitialCondition::default()),
+    };
+    if kind != InitialTag::Mode {
         let mode_keys = [
             ("mode", s.mode.map(|m| m.to_string())),
             ("mode_velocity_m_s", s.mode_velocity_m_s.map(number)),
@@ -211,10 +205,10 @@ fn initial(
             ));
         }
     }
-    match name {
-        "rest" => Ok(InitialCondition::Rest),
-        "release" => Ok(InitialCondition::Release),
-        _ => Ok(InitialCondition::Mode {
+    match kind {
+        InitialTag::Rest => Ok(InitialCondition::Rest),
+        InitialTag::Release => Ok(InitialCondition::Release),
+        InitialTag::Mode => Ok(InitialCondition::Mode {
             mode: mode_number(c, s, analysis)?,
             velocity_m_s: mode_velocity(c, s)?,
         }),

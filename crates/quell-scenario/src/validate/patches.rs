@@ -7,7 +7,7 @@ use super::Checker;
 use super::attachments::{panel, point};
 use crate::error::{Problem, ScenarioError, number, string};
 use crate::model::{CatalogOverrides, CustomPatch, Material, Panel, Patch, PatchElectrode, PatchKind};
-use crate::raw::RawPatch;
+use crate::raw::{ElectrodeTag, RawPatch, Word};
 use quell_fem::piezo::catalog_names;
 
 const CUSTOM: &str = "kind = \"custom\"";
@@ -143,14 +143,11 @@ fn custom(
     }
     let thickness_m = need("thickness_m", p.thickness_m)?;
     let electrode_name = p.electrode.as_deref().ok_or_else(|| {
-        c.missing(
-            base,
-            "electrode",
-            Some("\"interdigitated\" or \"through-thickness\"".to_owned()),
-        )
+        let words: Vec<String> = ElectrodeTag::words().into_iter().map(string).collect();
+        c.missing(base, "electrode", Some(words.join(" or ")))
     })?;
-    let electrode = match electrode_name {
-        "interdigitated" => {
+    let electrode = match c.word(&format!("{base}.electrode"), electrode_name)? {
+        ElectrodeTag::Interdigitated => {
             reject(
                 c,
                 base,
@@ -162,7 +159,7 @@ fn custom(
                 finger_spacing_m: need("finger_spacing_m", p.finger_spacing_m)?,
             }
         }
-        "through-thickness" => {
+        ElectrodeTag::ThroughThickness => {
             let idt_only = [
                 ("d33_m_per_v", p.d33_m_per_v.map(number)),
                 ("finger_spacing_m", p.finger_spacing_m.map(number)),
@@ -171,15 +168,6 @@ fn custom(
             PatchElectrode::ThroughThickness {
                 d31_m_per_v: need("d31_m_per_v", p.d31_m_per_v)?,
             }
-        }
-        other => {
-            return Err(c.invalid(
-                &format!("{base}.electrode"),
-                string(other),
-                Problem::UnknownChoice {
-                    expected: PatchElectrode::NAMES.to_vec(),
-                },
-            ));
         }
     };
     Ok(CustomPatch {
