@@ -4,7 +4,7 @@
 //! ρ∞ in [0, 1], at least one substep, a known initial condition whose mode keys appear only
 //! with `initial = "mode"`, and a mode number among the computed modes).
 
-use super::Checker;
+use super::{Checker, written};
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Analysis, Damping, InitialCondition, RayleighSplit, Simulation};
 use crate::raw::{DampingTag, InitialTag, RawDamping, RawSimulation, Word};
@@ -37,17 +37,14 @@ pub(super) fn damping(c: &Checker<'_>, raw: Option<RawDamping>) -> Result<Dampin
 
 /// The optional keys written in `[damping]`, with their values as TOML.
 fn present(d: &RawDamping) -> Vec<(&'static str, String)> {
-    [
+    written([
         ("zeta", d.zeta.map(number)),
         ("frequency_hz", d.frequency_hz.map(number)),
         ("alpha_per_s", d.alpha_per_s.map(number)),
         ("beta_s", d.beta_s.map(number)),
         ("split", d.split.as_deref().map(string)),
         ("zeta_per_mode", d.zeta_per_mode.as_deref().map(numbers)),
-    ]
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| (k, v)))
-    .collect()
+    ])
 }
 
 /// `kind = "modal"` (its keys checked): `zeta` or `zeta_per_mode`, each ratio in (0, 1).

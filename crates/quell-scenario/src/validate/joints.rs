@@ -3,9 +3,9 @@
 //! its panel, the two points of a joint coinciding in space, a non-negative mass, spring and
 //! damper, and a unit hinge axis.
 
-use super::Checker;
 use super::attachments::{panel, point};
 use super::panels::unit;
+use super::{Checker, written};
 use crate::JOINT_TOLERANCE_M;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Joint, JointKind, JointPoint, Panel};
@@ -142,13 +142,10 @@ fn strings(names: &[String]) -> String {
 
 /// The optional keys written in a joint, with their values as TOML.
 fn present(j: &RawJoint) -> Vec<(&'static str, String)> {
-    [
+    written([
         ("mass_kg", j.mass_kg.map(number)),
         ("stiffness_n_m_per_rad", j.stiffness_n_m_per_rad.map(number)),
         ("damping_n_m_s_per_rad", j.damping_n_m_s_per_rad.map(number)),
         ("axis", j.axis.map(|v| numbers(&v))),
-    ]
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| (k, v)))
-    .collect()
+    ])
 }

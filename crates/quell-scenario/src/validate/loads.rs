@@ -3,9 +3,9 @@
 //! that stays inside the patch's window at every value of the load's time function; labels are
 //! unique across all loads.
 
-use super::Checker;
 use super::attachments::{panel, point};
 use super::time;
+use super::{Checker, written};
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{Load, LoadKind, Panel, Patch, Role, VoltageLoad};
 use crate::raw::{LoadTag, RawLoad};
@@ -172,7 +172,7 @@ fn in_window(c: &Checker<'_>, path: &str, load: &VoltageLoad, patch: &Patch) -> 
 
 /// The optional keys written in a load, with their values as TOML.
 fn present(l: &RawLoad) -> Vec<(&'static str, String)> {
-    [
+    written([
         ("panel", l.panel.as_deref().map(string)),
         ("at_m", l.at_m.map(|v| numbers(&v))),
         ("edge", l.edge.as_deref().map(string)),
@@ -181,8 +181,5 @@ fn present(l: &RawLoad) -> Vec<(&'static str, String)> {
         ("acceleration_m_s2", l.acceleration_m_s2.map(|v| numbers(&v))),
         ("patch", l.patch.as_deref().map(string)),
         ("volts", l.volts.map(number)),
-    ]
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| (k, v)))
-    .collect()
+    ])
 }

@@ -81,6 +81,11 @@ fn analysis(c: &Checker<'_>, raw: RawAnalysis) -> Result<Analysis, ScenarioError
     })
 }
 
+/// The keys of `keys` that are written, with their values as TOML, in the given order.
+fn written<const N: usize>(keys: [(&'static str, Option<String>); N]) -> Vec<(&'static str, String)> {
+    keys.into_iter().filter_map(|(k, v)| v.map(|v| (k, v))).collect()
+}
+
 /// The origin and source map every check needs to build its error.
 pub(super) struct Checker<'a> {
     origin: &'a str,

@@ -1,7 +1,7 @@
 //! A load's `time`: a known `kind` with only its own keys, finite values, a positive sine
 //! frequency, and tables of at least two strictly increasing times with one factor each.
 
-use super::Checker;
+use super::{Checker, written};
 use crate::error::{Problem, ScenarioError, number, numbers};
 use crate::model::TimeFunction;
 use crate::raw::{RawTime, TimeTag};
@@ -56,14 +56,11 @@ fn table(c: &Checker<'_>, base: &str, t: RawTime) -> Result<TimeFunction, Scenar
 
 /// The optional keys written in a time function, with their values as TOML.
 fn present(t: &RawTime) -> Vec<(&'static str, String)> {
-    [
+    written([
         ("start_s", t.start_s.map(number)),
         ("frequency_hz", t.frequency_hz.map(number)),
         ("phase_deg", t.phase_deg.map(number)),
         ("t_s", t.t_s.as_deref().map(numbers)),
         ("factor", t.factor.as_deref().map(numbers)),
-    ]
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| (k, v)))
-    .collect()
+    ])
 }
