@@ -53,6 +53,14 @@ pub struct FactorizationCounts {
     pub numeric: usize,
 }
 
+/// The error of a failed symbolic or numeric factorization of `matrix`.
+fn factorization_error(matrix: &'static str, e: impl core::fmt::Debug) -> DynamicsError {
+    DynamicsError::Factorization {
+        matrix,
+        detail: format!("{e:?}"),
+    }
+}
+
 /// Sparse LU with partial pivoting that reuses its symbolic factorization while the pattern of
 /// the factorized matrix stays the same.
 #[derive(Debug)]
@@ -92,10 +100,7 @@ impl SparseLu {
     }
 
     fn error(&self, e: impl core::fmt::Debug) -> DynamicsError {
-        DynamicsError::Factorization {
-            matrix: self.matrix,
-            detail: format!("{e:?}"),
-        }
+        factorization_error(self.matrix, e)
     }
 
     /// Whether a numeric factorization is available.
@@ -246,12 +251,8 @@ impl SparseSolver {
         let lu_only = self.lu_only.as_ref().is_some_and(|p| p.matches(a));
         if !lu_only && is_numerically_symmetric(a) {
             if !matches!(&self.cholesky, Some((p, _)) if p.matches(a)) {
-                let symbolic = SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|e| {
-                    DynamicsError::Factorization {
-                        matrix: self.matrix,
-                        detail: format!("{e:?}"),
-                    }
-                })?;
+                let symbolic = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+                    .map_err(|e| factorization_error(self.matrix, e))?;
                 self.cholesky = Some((Pattern::of(a), symbolic));
                 self.counts.symbolic += 1;
             }

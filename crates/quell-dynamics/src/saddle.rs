@@ -135,10 +135,18 @@ impl SaddlePointSolver {
     }
 
     /// Solves the saddle-point system in place (`rhs` = [r; c] of length n + m on entry,
-    /// [x; μ] on exit).
+    /// [x; μ] on exit). The integrator's path: one column, solved in `rhs` itself, no copy.
     pub(crate) fn solve_in_place(&self, rhs: &mut [f64]) -> Result<()> {
-        let rows = rhs.len();
-        self.solve_columns_in_place(MatMut::from_column_major_slice_mut(rhs, rows, 1))
+        match (self.path.expect("solve before factorize"), &self.schur.g) {
+            (Path::Schur, Some(g)) => {
+                self.block.solve_in_place(&mut rhs[..g.ncols()])?;
+                self.correct_checked(g, rhs)
+            }
+            _ => {
+                let rows = rhs.len();
+                self.solve_columns_in_place(MatMut::from_column_major_slice_mut(rhs, rows, 1))
+            }
+        }
     }
 
     /// Solves the saddle-point system in place for every column of `rhs` ((n + m) × k).
@@ -158,13 +166,7 @@ impl SaddlePointSolver {
                         .iter_mut()
                         .zip(rhs.as_ref().col(j).iter())
                         .for_each(|(o, v)| *o = *v);
-                    self.correct(g, &mut column);
-                    if let Some(index) = first_non_finite(&column) {
-                        return Err(DynamicsError::SingularMatrix {
-                            matrix: self.name,
-                            index,
-                        });
-                    }
+                    self.correct_checked(g, &mut column)?;
                     rhs.as_mut()
                         .col_mut(j)
                         .iter_mut()
@@ -173,6 +175,18 @@ impl SaddlePointSolver {
                 }
                 Ok(())
             }
+        }
+    }
+
+    /// [`Self::correct`], then a singular-matrix error if the result is not finite.
+    fn correct_checked(&self, g: &SparseMatrix, column: &mut [f64]) -> Result<()> {
+        self.correct(g, column);
+        match first_non_finite(column) {
+            Some(index) => Err(DynamicsError::SingularMatrix {
+                matrix: self.name,
+                index,
+            }),
+            None => Ok(()),
         }
     }
 
