@@ -53,6 +53,19 @@ pub struct FactorizationCounts {
     pub numeric: usize,
 }
 
+/// Stored values of the Cholesky factor L that [`SparseSolver`] builds for a matrix of `a`'s
+/// pattern (faer's default fill-reducing ordering and supernodal choice, as in
+/// `SymbolicLlt::try_new`), including the zeros that supernodes store. One solve with one
+/// right-hand side reads all of them twice (forward and backward substitution): 16 bytes and
+/// 4 flops per value. A figure for the benchmarks' bytes-per-step arithmetic.
+pub fn cholesky_factor_values(a: &SparseMatrix) -> Result<usize> {
+    use faer::sparse::linalg::cholesky::factorize_symbolic_cholesky;
+    let symbolic =
+        factorize_symbolic_cholesky(a.symbolic(), Side::Lower, Default::default(), Default::default())
+            .map_err(|e| factorization_error("matrix of the factor-size estimate", e))?;
+    Ok(symbolic.len_val())
+}
+
 /// The error of a failed symbolic or numeric factorization of `matrix`.
 fn factorization_error(matrix: &'static str, e: impl core::fmt::Debug) -> DynamicsError {
     DynamicsError::Factorization {
@@ -329,6 +342,18 @@ mod tests {
             }
         }
         from_triplets(n, n, &t)
+    }
+
+    /// Reference: a tridiagonal matrix has no fill under any elimination order that AMD picks
+    /// for a path graph, so L stores its n diagonal and n − 1 sub-diagonal values; a dense
+    /// 6 × 6 matrix's L stores n(n + 1)/2 = 21.
+    #[test]
+    fn factor_size_of_matrices_with_known_fill() {
+        assert_eq!(cholesky_factor_values(&tridiagonal(40, 4.0)).unwrap(), 79);
+        let dense: Vec<_> = (0..6)
+            .flat_map(|i| (0..6).map(move |j| (i, j, if i == j { 7.0 } else { 1.0 })))
+            .collect();
+        assert_eq!(cholesky_factor_values(&from_triplets(6, 6, &dense)).unwrap(), 21);
     }
 
     #[test]
