@@ -7,7 +7,9 @@ mod common;
 use quell_rig::plant::{ModalModel, ModeSpec};
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::{LoopSummary, ModeDamping, loop_plant};
-use quell_rig::tuning::{GaConfig, InitialPidConfig, LoopGuard, LoopLimits, initial_pid, tune_pid_ga};
+use quell_rig::tuning::{
+    GaConfig, InitialPidConfig, LoopGuard, LoopLimits, TuningPlant, TuningTests, initial_pid, tune_pid_ga,
+};
 
 fn mode(f: f64, zeta: f64, actuator: f64, exciter: f64, laser: f64) -> ModeSpec {
     ModeSpec {
@@ -113,13 +115,16 @@ fn the_guarded_ga_meets_its_margins_on_two_modes_of_opposite_sign() {
         seed: 5,
         ..GaConfig::default()
     };
+    let plants = [TuningPlant {
+        rig,
+        guard: Some(guard.clone()),
+    }];
     let tuned = tune_pid_ga(
-        &rig,
-        &free,
+        &plants,
+        &TuningTests::free(free),
         &init.config,
         init.gains,
         &ga,
-        Some(guard.clone()),
         &|_, _, _| {},
     )
     .unwrap();

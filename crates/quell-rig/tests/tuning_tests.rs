@@ -10,7 +10,9 @@ use quell_control::controller::{PidConfig, PidGains};
 use quell_rig::plant::{ModeSpec, StateSpacePlant};
 use quell_rig::protocol::TestKind;
 use quell_rig::rig::Rig;
-use quell_rig::tuning::{GaConfig, GainBounds, InitialPidConfig, Objective, initial_pid, tune_pid_ga};
+use quell_rig::tuning::{
+    GaConfig, GainBounds, InitialPidConfig, Objective, TuningPlant, TuningTests, initial_pid, tune_pid_ga,
+};
 
 const T: f64 = 1e-3;
 
@@ -28,6 +30,14 @@ fn rig(modes: Vec<ModeSpec>) -> Rig<StateSpacePlant> {
     common::modal_rig(modes, 0.0)
 }
 
+/// The rig as the tuner's one (nominal) plant, without a guard.
+fn nominal(rig: &Rig<StateSpacePlant>) -> Vec<TuningPlant<StateSpacePlant>> {
+    vec![TuningPlant {
+        rig: rig.clone(),
+        guard: None,
+    }]
+}
+
 /// The single board's first two modes (Table 2: 2.36, 7.70 Hz).
 fn two_mode_rig() -> Rig<StateSpacePlant> {
     rig(vec![
@@ -40,12 +50,11 @@ fn two_mode_rig() -> Rig<StateSpacePlant> {
 fn rejected(config: &GaConfig) -> quell_rig::rig::RigError {
     let template = PidConfig::trapezoidal(PidGains::new(1.0, 0.1, 0.1), 100.0, T);
     tune_pid_ga(
-        &two_mode_rig(),
-        &free(),
+        &nominal(&two_mode_rig()),
+        &TuningTests::free(free()),
         &template,
         PidGains::new(1.0, 0.1, 0.1),
         config,
-        None,
         &|_, _, _| {},
     )
     .unwrap_err()
@@ -169,12 +178,11 @@ fn the_ga_is_bitwise_identical_with_one_and_two_threads() {
             .unwrap();
         pool.install(|| {
             tune_pid_ga(
-                &rig,
-                &free(),
+                &nominal(&rig),
+                &TuningTests::free(free()),
                 &init.config,
                 init.gains,
                 &small_ga(42),
-                None,
                 &|_, _, _| {},
             )
         })
@@ -202,12 +210,11 @@ fn the_tuned_pid_is_no_worse_than_the_initial_pid_on_a_two_mode_plant() {
         assert!(done <= total && best.is_finite());
     };
     let ga = tune_pid_ga(
-        &rig,
-        &free(),
+        &nominal(&rig),
+        &TuningTests::free(free()),
         &init.config,
         init.gains,
         &small_ga(7),
-        None,
         &progress,
     )
     .unwrap();
@@ -237,12 +244,11 @@ fn the_settling_objective_is_no_worse_than_the_initial_pid() {
         ..small_ga(3)
     };
     let ga = tune_pid_ga(
-        &rig,
-        &free(),
+        &nominal(&rig),
+        &TuningTests::free(free()),
         &init.config,
         init.gains,
         &config,
-        None,
         &|_, _, _| {},
     )
     .unwrap();

@@ -233,6 +233,9 @@
 //! | `generations` | integer | 30 | ≥ 1 (including the initial one) |
 //! | `seed` | integer | 1 | the GA's random streams |
 //! | `objective` | string | `itae` | `itae` (∫ t·\|y\| dt of the laser displacement over the decay, whatever the feedback) or `settling-time` (of the laser displacement) |
+//! | `free_weight`, `sine_weight`, `noise_weight` | float | 1, 1, 1 | ≥ 0, not all 0; the GA scores w_free·F/F₀ + w_sine·S/S₀ + w_noise·N/N₀ (free-decay score, sine and noise residuals, each over its uncontrolled value; 0 leaves a test out) plus the penalties (`quell_rig::tuning::PidObjective`) |
+//! | `spillover_weight` | float | 1 | ≥ 0; adds w·Σᵢ max(lᵢ, 0), lᵢ the relative loss of closed-loop mode i's damping ratio (charged below `[tuning.loop] damping_loss_tolerance` too) |
+//! | `test_window_s` | float, s | the GA's decay (`decay_s`) | > 0; the GA's sine and noise copies: the protocol's test without control up to its last `test_window_s`, then each candidate, residual over the window's second half |
 //! | `saturation_penalty` | float, objective units per clamped sample | 0.01 | ≥ 0 |
 //! | `scale` | string | `log` | gene encoding: `log` (needs min > 0) or `linear` |
 //! | `elite` | integer | 2 | < `population` |
@@ -256,7 +259,7 @@
 //! |---|---|---|---|
 //! | `min_gain_margin_db` | float, dB | 6 | ≥ 0 |
 //! | `min_phase_margin_deg` | float, deg | 30 | ≥ 0 |
-//! | `damping_loss_tolerance` | float, - | 0.05 | in [0, 1]: the largest loss of any mode's damping ratio relative to open loop that is not penalised (1: only instability) |
+//! | `damping_loss_tolerance` | float, - | 0.05 | in [0, 1]: the largest loss of any mode's damping ratio relative to open loop that the check accepts and the GA treats as a hard limit (every smaller loss still costs its size; 1: spillover is not penalised) |
 //! | `penalty` | float, objective units per unit of violation | 1000 | ≥ 0 (0: no guard) |
 //!
 //! ### `[[tests]]` (absent: one of each kind with its defaults)

@@ -17,10 +17,12 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::{GainBounds, LoopGuard, Objective, PidObjective, SearchScale};
+use super::{
+    Aggregate, GainBounds, Objective, ObjectiveConfig, ObjectiveValue, ObjectiveWeights, PidObjective,
+    SearchScale, TuningPlant, TuningTests,
+};
 use crate::plant::{ConfigError, Plant};
-use crate::protocol::TestKind;
-use crate::rig::{Rig, RigError};
+use crate::rig::RigError;
 
 /// GA settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,10 +37,14 @@ pub struct GaConfig {
     pub bounds: GainBounds,
     /// Gene encoding (default logarithmic).
     pub scale: SearchScale,
-    /// The score (default ITAE).
+    /// The free test's score (default ITAE).
     pub objective: Objective,
-    /// Added per sample clamped by the actuator window, in objective units (default 0.01,
-    /// i.e. 10 mm·s² of ITAE per second of clamping at 1 kS/s).
+    /// The weights of the free, sine and noise terms (default 1 each).
+    pub weights: ObjectiveWeights,
+    /// Over several plants: mean (default) or worst case (`tuning.robust.aggregate`).
+    pub aggregate: Aggregate,
+    /// Added per sample clamped by the actuator window, in objective units (default 0.01: at
+    /// 1 kS/s a second of clamping costs ten times the uncontrolled free decay's score).
     pub saturation_penalty: f64,
     /// Individuals copied unchanged into the next generation (default 2; < population).
     pub elite: usize,
@@ -61,6 +67,8 @@ impl Default for GaConfig {
             bounds: GainBounds::default(),
             scale: SearchScale::Log,
             objective: Objective::Itae,
+            weights: ObjectiveWeights::default(),
+            aggregate: Aggregate::Mean,
             saturation_penalty: 0.01,
             elite: 2,
             crossover_probability: 0.9,
@@ -96,6 +104,7 @@ impl GaConfig {
             ));
         }
         self.bounds.validate(self.scale)?;
+        self.weights.validate()?;
         ConfigError::non_negative("tuning.saturation_penalty", self.saturation_penalty)?;
         for (key, p) in [
             ("tuning.crossover_probability", self.crossover_probability),
@@ -108,6 +117,16 @@ impl GaConfig {
         ConfigError::non_negative("tuning.crossover_eta", self.crossover_eta)?;
         ConfigError::non_negative("tuning.mutation_eta", self.mutation_eta)?;
         Ok(())
+    }
+
+    /// The objective's part of the settings.
+    pub fn objective_config(&self) -> ObjectiveConfig {
+        ObjectiveConfig {
+            objective: self.objective,
+            weights: self.weights,
+            saturation_penalty: self.saturation_penalty,
+            aggregate: self.aggregate,
+        }
     }
 }
 
@@ -144,8 +163,12 @@ pub struct GaResult {
     pub history: Vec<GenerationStats>,
     /// Objective evaluations run (elites are not re-evaluated).
     pub evaluations: usize,
-    /// The score used.
+    /// The free-test score used.
     pub objective_kind: Objective,
+    /// The tuned gains' terms on each plant (the first is the nominal plant).
+    pub tuned_terms: Vec<ObjectiveValue>,
+    /// The initial gains' terms on each plant.
+    pub initial_terms: Vec<ObjectiveValue>,
 }
 
 impl GaResult {
@@ -162,24 +185,19 @@ struct Individual {
     score: Option<f64>,
 }
 
-/// Tunes the gains of `template` on the free `test` of `rig`, seeded with `initial`,
-/// with the closed-loop penalty of `guard` if given. `progress(generation done, generations,
-/// best so far)` is called on the calling thread after each generation.
+/// Tunes the gains of `template` on `tests` over `plants` (each with its guard, if any; the
+/// first is the nominal plant), seeded with `initial`. `progress(generation done,
+/// generations, best so far)` is called on the calling thread after each generation.
 pub fn tune_pid_ga<P: Plant + Clone + Sync>(
-    rig: &Rig<P>,
-    test: &TestKind,
+    plants: &[TuningPlant<P>],
+    tests: &TuningTests,
     template: &PidConfig,
     initial: PidGains,
     config: &GaConfig,
-    guard: Option<LoopGuard>,
     progress: &(dyn Fn(usize, usize, f64) + Sync),
 ) -> Result<GaResult, RigError> {
     config.validate()?;
-    if let Some(g) = &guard {
-        g.limits.validate()?;
-    }
-    let objective = PidObjective::new(rig, test, template, config.objective, config.saturation_penalty)?
-        .with_guard(guard);
+    let objective = PidObjective::new(plants, tests, template, &config.objective_config())?;
     let initial_objective = objective.value(&initial);
     let within = config.bounds.contains(&initial);
     let seed_gains = if within {
@@ -213,6 +231,8 @@ pub fn tune_pid_ga<P: Plant + Clone + Sync>(
         history,
         evaluations,
         objective_kind: config.objective,
+        tuned_terms: objective.evaluate(&best.gains)?,
+        initial_terms: objective.evaluate(&initial)?,
     })
 }
 

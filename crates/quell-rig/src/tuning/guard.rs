@@ -4,13 +4,23 @@
 //! take damping from any mode (spillover), or leave less than the configured gain and phase
 //! margins. The violation is
 //!
-//!   v = [unstable]·(1 + 100·(ρ − 1)) + Σᵢ step((ζᵢ,open − ζᵢ,closed)/ζᵢ,open − tol)
+//!   v = [unstable]·(1 + 100·(ρ − 1)) + Σᵢ step(lᵢ − tol)
 //!       + step((GM_min − GM)/GM_min) + step((PM_min − PM)/PM_min),   step(x) = [x > 0]·(1 + x),
 //!
-//! with ρ the closed loop's spectral radius, tol the relative damping loss allowed, GM in dB
-//! and PM in degrees (no phase crossover: infinite GM; no gain crossover: no PM shortfall);
-//! the objective adds `penalty`·v. The unit step makes each limit a hard constraint for the
-//! GA: without it the best candidate sits on a limit and misses it by round-off.
+//! with lᵢ = (ζᵢ,open − ζᵢ,closed)/ζᵢ,open the relative damping loss of mode i, ρ the closed
+//! loop's spectral radius, tol the relative damping loss allowed, GM in dB and PM in degrees
+//! (no phase crossover: infinite GM; no gain crossover: no PM shortfall); the objective adds
+//! `penalty`·v. The unit step makes each limit a hard constraint for the GA: without it the
+//! best candidate sits on a limit and misses it by round-off.
+//!
+//! Below the tolerance the guard also reports the total loss Σᵢ max(lᵢ, 0)
+//! ([`GuardScore::damping_loss`]), which the objective charges continuously with its
+//! `spillover_weight`: a mode's resonant amplitude scales as 1/ζ, so a relative loss lᵢ raises
+//! that mode's resonant response by about lᵢ, the currency of the objective's residual ratios.
+//! A continuous charge at the guard's penalty (1000 per unit of loss) was tried and drives the
+//! GA to gains at their lower bounds without reaching zero loss on the single board (the
+//! 31 Hz mode still lost 0.05 %): no PID with a roll-off can add damping to every mode of a
+//! non-collocated loop whose modal signs alternate (see the study's notes).
 
 use quell_control::analysis::{SampledPlant, analyze_loop};
 use quell_control::controller::PidConfig;
@@ -76,7 +86,8 @@ impl LoopLimits {
         if !s.stable {
             v += 1.0 + 100.0 * (s.spectral_radius - 1.0).max(0.0);
         }
-        for m in &s.modes {
+        let spillover_penalised = self.damping_loss_tolerance < 1.0;
+        for m in s.modes.iter().filter(|_| spillover_penalised) {
             if m.open_damping_ratio > 0.0 {
                 let loss = (m.open_damping_ratio - m.closed_damping_ratio) / m.open_damping_ratio;
                 v += step(loss - self.damping_loss_tolerance);
@@ -159,12 +170,42 @@ impl LoopGuard {
 
     /// `penalty`·v of the PID `config` (+∞ if the loop cannot be analysed).
     pub fn penalty(&self, config: &PidConfig) -> f64 {
+        self.score(config).penalty
+    }
+
+    /// The penalty and the total damping loss of the PID `config` (+∞ both if the loop
+    /// cannot be analysed).
+    pub fn score(&self, config: &PidConfig) -> GuardScore {
         if self.limits.penalty == 0.0 {
-            return 0.0;
+            return GuardScore::default();
         }
         match self.penalised_summary(config) {
-            Ok(s) => self.limits.penalty * self.limits.violation(&s),
-            Err(_) => f64::INFINITY,
+            Ok(s) => GuardScore {
+                penalty: self.limits.penalty * self.limits.violation(&s),
+                damping_loss: damping_loss(&s),
+            },
+            Err(_) => GuardScore {
+                penalty: f64::INFINITY,
+                damping_loss: f64::INFINITY,
+            },
         }
     }
+}
+
+/// What the guard charges a candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GuardScore {
+    /// `penalty`·v (objective units).
+    pub penalty: f64,
+    /// Σᵢ max(lᵢ, 0) over the followed modes \[1\] (0 when spillover is not penalised).
+    pub damping_loss: f64,
+}
+
+/// Σᵢ max(lᵢ, 0): every mode's relative loss of damping ratio.
+fn damping_loss(s: &LoopSummary) -> f64 {
+    s.modes
+        .iter()
+        .filter(|m| m.open_damping_ratio > 0.0)
+        .map(|m| ((m.open_damping_ratio - m.closed_damping_ratio) / m.open_damping_ratio).max(0.0))
+        .sum()
 }

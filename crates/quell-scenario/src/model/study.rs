@@ -269,6 +269,10 @@ pub struct TuningSettings {
     /// Decay recorded after the release for the GA \[s\]; `None`: half the uncontrolled
     /// settling-time estimate ln(1/0.03)/(ζ₁ω₁).
     pub decay_s: Option<f64>,
+    /// The controlled window of the GA's copies of the sine and noise tests \[s\] (their last
+    /// part, engaged from the uncontrolled state; the residual is read over its second half);
+    /// `None`: the GA's free decay (`decay_s` as resolved).
+    pub test_window_s: Option<f64>,
     /// Confirm the tuned PID on the full nonlinear model (default true).
     pub confirm: bool,
     /// Excitation cycles of the confirmation (default: `excite_cycles`).
@@ -292,6 +296,7 @@ impl Default for TuningSettings {
             integral_ratio: initial.integral_ratio,
             excite_cycles: 5,
             decay_s: None,
+            test_window_s: None,
             confirm: true,
             confirm_excite_cycles: None,
             confirm_decay_s: None,

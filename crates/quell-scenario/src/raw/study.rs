@@ -190,6 +190,16 @@ pub(crate) struct RawTuning {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub decay_s: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub test_window_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub free_weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sine_weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub noise_weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spillover_weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub confirm: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub confirm_excite_cycles: Option<usize>,
@@ -398,6 +408,11 @@ impl From<&TuningSettings> for RawTuning {
             integral_ratio: Some(t.integral_ratio),
             excite_cycles: Some(t.excite_cycles),
             decay_s: t.decay_s,
+            test_window_s: t.test_window_s,
+            free_weight: Some(ga.weights.free),
+            sine_weight: Some(ga.weights.sine),
+            noise_weight: Some(ga.weights.noise),
+            spillover_weight: Some(ga.weights.spillover),
             confirm: Some(t.confirm),
             confirm_excite_cycles: t.confirm_excite_cycles,
             confirm_decay_s: t.confirm_decay_s,

@@ -19,7 +19,7 @@ use crate::raw::{
 };
 use quell_rig::plant::ConfigError;
 use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, PidGains, RolloffSpec};
-use quell_rig::tuning::{GaConfig, GainBounds, LoopLimits, Objective, SearchScale};
+use quell_rig::tuning::{GaConfig, GainBounds, LoopLimits, Objective, ObjectiveWeights, SearchScale};
 
 /// Capacitance standing in for a patch's own while the amplifier rules are checked [F].
 const PLACEHOLDER_CAPACITANCE_F: f64 = 1e-9;
@@ -333,6 +333,16 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
         bounds: bounds(c, r.bounds.unwrap_or_default())?,
         scale,
         objective,
+        weights: ObjectiveWeights {
+            free: c.finite("tuning.free_weight", r.free_weight.unwrap_or(g.weights.free))?,
+            sine: c.finite("tuning.sine_weight", r.sine_weight.unwrap_or(g.weights.sine))?,
+            noise: c.finite("tuning.noise_weight", r.noise_weight.unwrap_or(g.weights.noise))?,
+            spillover: c.finite(
+                "tuning.spillover_weight",
+                r.spillover_weight.unwrap_or(g.weights.spillover),
+            )?,
+        },
+        aggregate: g.aggregate,
         saturation_penalty: c.finite(
             "tuning.saturation_penalty",
             r.saturation_penalty.unwrap_or(g.saturation_penalty),
@@ -371,6 +381,7 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
         )?,
         excite_cycles: c.count("tuning.excite_cycles", r.excite_cycles.unwrap_or(d.excite_cycles))?,
         decay_s: c.positive_opt("tuning.decay_s", r.decay_s)?,
+        test_window_s: c.positive_opt("tuning.test_window_s", r.test_window_s)?,
         confirm: r.confirm.unwrap_or(d.confirm),
         confirm_excite_cycles: r
             .confirm_excite_cycles

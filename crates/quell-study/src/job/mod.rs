@@ -50,7 +50,7 @@ use quell_rig::protocol::SETTLING_DEFINITION;
 use quell_rig::rig::{
     ControllerSpec, Feedback, ModalCoupling, PidSpec, Rig, analyze_controller, calibrate_sensor, loop_plant,
 };
-use quell_rig::tuning::{LoopGuard, initial_pid, tune_pid_ga};
+use quell_rig::tuning::{LoopGuard, TuningPlant, initial_pid, tune_pid_ga};
 use quell_scenario::Scenario;
 use settings::Settings;
 
@@ -104,13 +104,16 @@ pub fn run_study(
         rolloff: settings.rolloff.map(|r| r.law()),
         ..initial.config
     };
+    let plants = [TuningPlant {
+        rig: rig.clone(),
+        guard: Some(guard),
+    }];
     let ga = tune_pid_ga(
-        &rig,
-        &settings.tuning_test,
+        &plants,
+        &settings.tuning_tests,
         &template,
         initial.gains,
         &settings.ga,
-        Some(guard),
         &on_generation,
     )?;
     let tuned = ga.pid_config(&template);

@@ -17,7 +17,7 @@ use quell_rig::rig::{
     AmplifierConfig, ControllerSpec, DaqConfig, ExciterConfig, Feedback, MfcSensorConfig, PidSpec, RigConfig,
     RolloffSpec,
 };
-use quell_rig::tuning::{CrossoverCap, GaConfig, InitialPidConfig, LoopLimits};
+use quell_rig::tuning::{CrossoverCap, GaConfig, InitialPidConfig, LoopLimits, TuningTests};
 use quell_scenario::{ControlLaw, FeedbackSetting, Scenario, TestSetting};
 
 /// Overrides of the scenario's study settings by the caller (e.g. the demo's time budget).
@@ -52,6 +52,9 @@ pub(crate) struct Settings {
     pub identification: TestKind,
     /// The free test the GA scores.
     pub tuning_test: TestKind,
+    /// The tests the GA scores: the free test, the protocol's first sine and noise tests
+    /// (shortened to `tuning.test_window_s`).
+    pub tuning_tests: TuningTests,
     /// The GA.
     pub ga: GaConfig,
     /// The closed-loop limits the GA holds its candidates to.
@@ -182,6 +185,15 @@ pub(crate) fn resolve(
         record_s: cycles as f64 / f1 + tuning.decay_s.unwrap_or(0.5 * t_s),
     };
     validate(&tuning_test, fs, f1, "tuning")?;
+    let first = |name: &str| tests.iter().find(|t| t.name() == name).copied();
+    let tuning_tests = TuningTests {
+        free: tuning_test,
+        sine: first("sine"),
+        noise: first("noise"),
+        window_s: tuning
+            .test_window_s
+            .unwrap_or(tuning_test.samples(fs) as f64 / fs - cycles as f64 / f1),
+    };
     let ga = GaConfig {
         population: config.population.unwrap_or(tuning.ga.population),
         generations: config.generations.unwrap_or(tuning.ga.generations),
@@ -209,6 +221,7 @@ pub(crate) fn resolve(
         tests,
         identification,
         tuning_test,
+        tuning_tests,
         initial: InitialPidConfig {
             phase_margin_deg: tuning.phase_margin_deg,
             filter_ratio: tuning.filter_ratio,
