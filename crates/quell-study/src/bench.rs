@@ -485,13 +485,108 @@ fn wing_rows(options: &BenchOptions) -> Result<Vec<Timing>, BenchError> {
         what: "its factorizations of the iteration matrix in 4 000 steps",
         spread: None,
     });
+    rows.extend(iteration_rows(&panel.model, runs, IterationKeys::PANEL)?);
     let wing = build_model(&wing_scenario(4, [16, 12])?)?;
+    rows.extend(iteration_rows(&wing.model, runs, IterationKeys::WING)?);
     rows.extend(wing_model_rows(&wing, runs, WingKeys::FOUR)?);
     if options.large {
         let large = build_model(&wing_scenario(8, [24, 18])?)?;
         rows.extend(wing_model_rows(&large, runs, WingKeys::EIGHT)?);
     }
     Ok(rows)
+}
+
+/// The keys of one model's per-iteration rows ([`iteration_rows`]).
+struct IterationKeys {
+    factor: &'static str,
+    solve: &'static str,
+    residual: &'static str,
+}
+
+impl IterationKeys {
+    const PANEL: Self = Self {
+        factor: "panel_16x8_factor_mib",
+        solve: "panel_16x8_solve_ms",
+        residual: "panel_16x8_residual_ms",
+    };
+    const WING: Self = Self {
+        factor: "wing_factor_mib",
+        solve: "wing_solve_ms",
+        residual: "wing_residual_ms",
+    };
+}
+
+/// The two parts of one Newton iteration that the profile says dominate a step, timed alone:
+/// one Cholesky solve with the mass/tangent block A of the iteration matrix at h = 1 ms (the
+/// constraints' Schur correction, ≈ 2 % of a wing step, left out) and one force residual, with
+/// the size of A's factor [MiB], for the bytes-per-step arithmetic in BENCHMARKS.md.
+fn iteration_rows(model: &Model, runs: usize, keys: IterationKeys) -> Result<Vec<Timing>, BenchError> {
+    use quell_dynamics::MechanicalSystem;
+    use quell_dynamics::linsolve::{SparseSolver, cholesky_factor_values};
+    let q = model.reference_coordinates();
+    let v = vec![0.0; q.len()];
+    // The integrator's matrix at h = 1 ms and ρ∞ = 0.9, scaled by 1/β' (its pattern and
+    // definiteness are those the integrator factorizes).
+    let (h, p) = (
+        1e-3,
+        quell_dynamics::integrator::AlphaParameters::from_spectral_radius(0.9)?,
+    );
+    let weights = MatrixWeights {
+        stiffness: 1.0 / p.beta_prime(h),
+        damping: p.gamma_prime(h) / p.beta_prime(h),
+        mass: 1.0,
+    };
+    let a = model.iteration_matrix(&q, &v, 0.0, weights);
+    let mut solver = SparseSolver::new("bench iteration matrix");
+    solver.factorize(&a)?;
+    let values = cholesky_factor_values(&a)?;
+    let reps = (2_000_000 / q.len()).clamp(5, 500);
+    // A fresh right-hand side for every solve (repeated solves in place would grow as A⁻ᵏ b);
+    // the copy is n values, against the factor's tens of times more.
+    let b: Vec<f64> = (0..q.len()).map(|i| (i as f64).sin()).collect();
+    let mut rhs = b.clone();
+    let solves = each_run(runs, || {
+        for _ in 0..reps {
+            rhs.copy_from_slice(&b);
+            solver.solve_in_place(black_box(&mut rhs))?;
+        }
+        Ok(())
+    })?;
+    let mut out = vec![0.0; q.len()];
+    let residuals = each_run(runs, || {
+        for _ in 0..reps {
+            model.force_residual(black_box(&q), &v, 0.0, &mut out);
+        }
+        Ok(())
+    })?;
+    let spread = Spread {
+        min: values as f64 * 8.0 / 1_048_576.0,
+        max: values as f64 * 8.0 / 1_048_576.0,
+        runs: 1,
+    };
+    Ok(vec![
+        Timing {
+            key: keys.factor,
+            value: spread.min,
+            unit: "MiB",
+            what: "stored values of the Cholesky factor of the iteration matrix's block A",
+            spread: None,
+        },
+        Timing {
+            key: keys.solve,
+            value: summarize(&solves, 1e3 / reps as f64).0,
+            unit: "ms",
+            what: "one Cholesky solve with that factor (one right-hand side)",
+            spread: Some(summarize(&solves, 1e3 / reps as f64).1),
+        },
+        Timing {
+            key: keys.residual,
+            value: summarize(&residuals, 1e3 / reps as f64).0,
+            unit: "ms",
+            what: "one force residual (elastic, Kelvin–Voigt, patches, joints)",
+            spread: Some(summarize(&residuals, 1e3 / reps as f64).1),
+        },
+    ])
 }
 
 /// The keys and descriptions of one wing's rows.
