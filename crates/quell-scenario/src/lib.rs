@@ -262,6 +262,18 @@
 //! | `damping_loss_tolerance` | float, - | 0.05 | in [0, 1]: the largest loss of any mode's damping ratio relative to open loop that the check accepts and the GA treats as a hard limit (every smaller loss still costs its size; 1: spillover is not penalised) |
 //! | `penalty` | float, objective units per unit of violation | 1000 | ≥ 0 (0: no guard) |
 //!
+//! `[tuning.robust]`: the GA scores every candidate on the nominal plant and `samples` sampled
+//! plants (`quell_scenario::RobustSettings`: each sample's factors 1 + s·(2u − 1), u uniform
+//! from the ChaCha8 stream of `seed` and the sample's index; its reduced model is built before
+//! the GA).
+//! | key | type, unit | default | rule |
+//! |---|---|---|---|
+//! | `samples` | integer | 0 (off) | sampled plants besides the nominal one |
+//! | `thickness`, `modulus`, `hinge_stiffness`, `damping` | float, relative | 0.05, 0.05, 0.2, 0.3 | in [0, 1); every panel's thickness, every material's moduli, every hinge's spring, the structural damping (ζ, Rayleigh coefficients or modal ratios) |
+//! | `delay_samples` | integer, samples | 1 | extra DAQ delay drawn uniformly from 0..=`delay_samples` |
+//! | `seed` | integer | 1 | the draws |
+//! | `aggregate` | string | `mean` | `mean` or `worst`: how the plants' scores combine |
+//!
 //! ### `[[tests]]` (absent: one of each kind with its defaults)
 //! | `kind` | keys (all optional) | meaning |
 //! |---|---|---|
@@ -282,8 +294,8 @@ mod validate;
 
 pub use error::{Problem, ScenarioError};
 pub use model::{
-    AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings, Study,
-    TestSetting, TuningSettings,
+    AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings,
+    RobustSettings, Study, TestSetting, TuningSettings,
 };
 pub use model::{
     Analysis, CatalogOverrides, CustomPatch, Damping, Edge, Elasticity, InitialCondition, Joint, JointKind,

@@ -8,8 +8,8 @@
 //! stable with the issue's margins, at least 6 dB of gain margin and 30° of phase margin.
 
 use quell_rig::rig::{ControllerSpec, analyze_controller};
-use quell_scenario::{Scenario, embedded};
-use quell_study::job::{JobConfig, run_study, study_rig};
+use quell_scenario::{RobustSettings, Scenario, embedded};
+use quell_study::job::{JobConfig, draw, perturbed, run_study, study_rig};
 
 fn board() -> Scenario {
     Scenario::from_toml_str(embedded::get("single-board").expect("embedded"), "single-board")
@@ -93,4 +93,76 @@ fn the_tuned_controller_keeps_stability_and_margins_on_plants_it_was_not_tuned_o
         assert!(s.gain_margin_db.is_none_or(|g| g >= 6.0), "{label}: {s:?}");
         assert!(s.phase_margin_deg.is_none_or(|p| p >= 30.0), "{label}: {s:?}");
     }
+}
+
+/// Issue 13, `[tuning.robust]`: the GA scores every candidate on the nominal single board and
+/// three sampled plants (seed 1: thickness and moduli ±5 %, hinge springs ±20 %, damping
+/// ±30 %, up to one extra sample of DAQ delay, the defaults), worst case; the tuned controller
+/// is then closed on four held-out samples of the same spreads drawn with another seed (2),
+/// plants the GA never saw. Each loop must be stable with the issue's margins, at least 6 dB of
+/// gain margin and 30° of phase margin.
+#[test]
+fn a_controller_tuned_over_sampled_plants_keeps_its_margins_on_held_out_samples() {
+    let mut scenario = with(&[
+        ("tuning.robust.samples", 3.into()),
+        ("tuning.robust.seed", 1.into()),
+        ("tuning.robust.aggregate", "worst".into()),
+    ]);
+    let robust = scenario.study.tuning.robust;
+    assert_eq!(robust.samples, 3);
+    let config = JobConfig {
+        population: Some(12),
+        generations: Some(8),
+        confirm: Some(false),
+        ..JobConfig::default()
+    };
+    let r = run_study(&scenario, &config, &|_| {}).expect("the study runs");
+    assert_eq!(r.tuning.ga.tuned_terms.len(), 4, "nominal + 3 sampled plants");
+    let spec = ControllerSpec::Pid(r.controllers.tuned_pid);
+    eprintln!(
+        "robust-tuned controller: {spec:?}, terms {:?}",
+        r.tuning.ga.tuned_terms
+    );
+    let held_out = RobustSettings { seed: 2, ..robust };
+    scenario.study.tuning.robust = RobustSettings::default();
+    for k in 0..4 {
+        let d = draw(&held_out, k);
+        assert_ne!(d, draw(&robust, k), "another seed draws other plants");
+        for (f, spread) in [
+            (d.thickness, 0.05),
+            (d.modulus, 0.05),
+            (d.hinge_stiffness, 0.2),
+            (d.damping, 0.3),
+        ] {
+            assert!((f - 1.0).abs() <= spread, "{d:?}");
+        }
+        let plant = perturbed(&scenario, &d);
+        let sr = study_rig(&plant).expect("the sampled plant builds");
+        let mut rig = sr.rig.config().clone();
+        rig.daq.delay_samples += d.extra_delay_samples;
+        let (model, _) = sr
+            .reduced()
+            .plant_model(&plant.study.rig.laser_probe)
+            .expect("plant model");
+        let s = analyze_controller(&rig, &model, &spec)
+            .expect("the loop is analysed")
+            .expect("a controller");
+        eprintln!(
+            "held-out sample {k} {d:?}: stable {}, ρ {:.6}, GM {:?} dB, PM {:?}°",
+            s.stable, s.spectral_radius, s.gain_margin_db, s.phase_margin_deg
+        );
+        assert!(s.stable, "sample {k}: {s:?}");
+        assert!(s.gain_margin_db.is_none_or(|g| g >= 6.0), "sample {k}: {s:?}");
+        assert!(s.phase_margin_deg.is_none_or(|p| p >= 30.0), "sample {k}: {s:?}");
+    }
+}
+
+#[test]
+fn a_robust_spread_outside_its_range_is_rejected_by_key() {
+    let v = vec![("tuning.robust.thickness".to_owned(), toml::Value::from(1.5))];
+    let e = board().with_values(&v, "robust_loop").unwrap_err().to_string();
+    assert!(e.contains("tuning.robust.thickness"), "{e}");
+    let v = vec![("tuning.robust.aggregate".to_owned(), toml::Value::from("median"))];
+    let e = board().with_values(&v, "robust_loop").unwrap_err().to_string();
+    assert!(e.contains("tuning.robust.aggregate"), "{e}");
 }

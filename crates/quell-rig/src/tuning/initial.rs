@@ -85,7 +85,13 @@ impl Default for InitialPidConfig {
     }
 }
 
-/// The identified mode.
+/// The identified mode as the initial-PID design uses and reports it: the all-peaks fit of
+/// the free decay (`quell_ident::FreeDecay`: ζ with its standard error, the damped frequency
+/// from the peak spacing, ωₙ, the fit's warnings) and the design plant H(s) built from it.
+/// Not `quell_ident::DampedMode`, the matrix-pencil fit of one component of a multi-mode
+/// record (amplitude and phase at t = 0, no standard error, no transfer function, no
+/// warnings): a different estimator with different outputs. This is the design record of
+/// one free decay, kept in the study's summary beside the gains it produced.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IdentifiedMode {
     /// ζ from the all-peaks fit.

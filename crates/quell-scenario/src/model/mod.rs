@@ -14,8 +14,8 @@ pub use dynamics::{Damping, InitialCondition, RayleighSplit, Simulation, TimeFun
 pub use joint::{Joint, JointKind, JointPoint};
 pub use patch::{CatalogOverrides, CustomPatch, Patch, PatchElectrode, PatchKind, Role, Side, VoltageLoad};
 pub use study::{
-    AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings, Study,
-    TestSetting, TuningSettings,
+    AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings,
+    RobustSettings, Study, TestSetting, TuningSettings,
 };
 
 /// One complete scenario: materials, panels, their supports, probes and loads, piezo patches,

@@ -255,6 +255,9 @@ pub struct TuningSettings {
     pub ga: GaConfig,
     /// The closed-loop limits the GA holds its candidates to (`[tuning.loop]`).
     pub loop_limits: LoopLimits,
+    /// The GA over sampled plants (`[tuning.robust]`; `samples = 0`, the default: the
+    /// nominal plant only). Its `aggregate` is the GA's (`ga.aggregate`).
+    pub robust: RobustSettings,
     /// The low-pass roll-off in series with the tuned PID (`[tuning.rolloff]`: `frequency_hz`,
     /// `damping_ratio` default 1/√2); `None` (no table): the paper's PID.
     pub rolloff: Option<RolloffSpec>,
@@ -290,6 +293,7 @@ impl Default for TuningSettings {
         Self {
             ga: GaConfig::default(),
             loop_limits: LoopLimits::default(),
+            robust: RobustSettings::default(),
             rolloff: None,
             phase_margin_deg: initial.phase_margin_deg,
             filter_ratio: initial.filter_ratio,
@@ -300,6 +304,52 @@ impl Default for TuningSettings {
             confirm: true,
             confirm_excite_cycles: None,
             confirm_decay_s: None,
+        }
+    }
+}
+
+/// `[tuning.robust]`: the plants the GA scores each candidate on besides the nominal one.
+/// Sample k (0-based) draws, from the ChaCha8 stream k of `seed`, one factor 1 + s·(2u − 1)
+/// (u uniform in [0, 1)) for each relative spread s, in this order: every panel's thickness,
+/// every material's elastic moduli (E, or E₁, E₂, G₁₂), every hinge's rotational stiffness,
+/// the structural damping (ζ, the Rayleigh coefficients or every modal ratio), then an extra
+/// DAQ delay uniform in 0..=`delay_samples`. The study builds each sample's reduced model
+/// before the GA, so the draws do not depend on the thread count.
+///
+/// Default: no samples (off). Each sample costs one more model build (static equilibrium,
+/// modes, reduced model: about 3 s on the single board, 13 s on the double board on this
+/// machine) and one more closed-loop analysis per candidate (about 90 ms, the GA's largest
+/// cost), which the demo's two-minute budget does not allow; the spreads' defaults are what a
+/// lab panel's tolerances suggest (thickness and modulus ±5 %, hinge springs ±20 %,
+/// damping ±30 %, one sample of extra delay).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobustSettings {
+    /// Sampled plants besides the nominal one (default 0: off).
+    pub samples: usize,
+    /// Relative spread of the panels' thickness, in [0, 1) (default 0.05).
+    pub thickness: f64,
+    /// Relative spread of the materials' elastic moduli, in [0, 1) (default 0.05).
+    pub modulus: f64,
+    /// Relative spread of the hinges' rotational stiffness, in [0, 1) (default 0.2).
+    pub hinge_stiffness: f64,
+    /// Relative spread of the structural damping, in [0, 1) (default 0.3).
+    pub damping: f64,
+    /// Largest extra DAQ delay \[samples\] (default 1).
+    pub delay_samples: usize,
+    /// Seed of the draws (default 1).
+    pub seed: u64,
+}
+
+impl Default for RobustSettings {
+    fn default() -> Self {
+        Self {
+            samples: 0,
+            thickness: 0.05,
+            modulus: 0.05,
+            hinge_stiffness: 0.2,
+            damping: 0.3,
+            delay_samples: 1,
+            seed: 1,
         }
     }
 }

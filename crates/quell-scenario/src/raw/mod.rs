@@ -23,8 +23,8 @@ use serde::{Deserialize, Serialize};
 pub(super) use dynamics::{RawDamping, RawJoint, RawSimulation, RawTime};
 pub(super) use patch::RawPatch;
 pub(super) use study::{
-    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
-    RawTest, RawTuning,
+    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRobust,
+    RawRolloff, RawTest, RawTuning,
 };
 pub(crate) use words::{DampingTag, ElectrodeTag, InitialTag, JointTag, LoadTag, Tag, TimeTag, Word};
 

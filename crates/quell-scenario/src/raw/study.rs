@@ -9,7 +9,7 @@ use crate::model::{
     TestSetting, TuningSettings,
 };
 use quell_rig::rig::{DaqConfig, LaserConfig};
-use quell_rig::tuning::{Objective, SearchScale};
+use quell_rig::tuning::{Aggregate, Objective, SearchScale};
 
 /// `[rig]`.
 #[derive(Debug, Default, Deserialize, Serialize)]
@@ -211,6 +211,8 @@ pub(crate) struct RawTuning {
     #[serde(rename = "loop", skip_serializing_if = "Option::is_none")]
     pub loop_limits: Option<RawLoopLimits>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust: Option<RawRobust>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub rolloff: Option<RawRolloff>,
 }
 
@@ -222,6 +224,28 @@ pub(crate) struct RawRolloff {
     pub frequency_hz: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<f64>,
+}
+
+/// `[tuning.robust]`: the GA over sampled plants.
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRobust {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modulus: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hinge_stiffness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delay_samples: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aggregate: Option<String>,
 }
 
 /// `[tuning.loop]`: the closed-loop limits of the GA's candidates.
@@ -427,6 +451,16 @@ impl From<&TuningSettings> for RawTuning {
                 damping_loss_tolerance: Some(t.loop_limits.damping_loss_tolerance),
                 penalty: Some(t.loop_limits.penalty),
             }),
+            robust: Some(RawRobust {
+                samples: Some(t.robust.samples),
+                thickness: Some(t.robust.thickness),
+                modulus: Some(t.robust.modulus),
+                hinge_stiffness: Some(t.robust.hinge_stiffness),
+                damping: Some(t.robust.damping),
+                delay_samples: Some(t.robust.delay_samples),
+                seed: Some(t.robust.seed),
+                aggregate: Some(aggregate_name(ga.aggregate).to_owned()),
+            }),
             rolloff: t.rolloff.map(|r| RawRolloff {
                 frequency_hz: Some(r.frequency_hz),
                 damping_ratio: Some(r.damping_ratio),
@@ -440,6 +474,14 @@ pub(crate) fn objective_name(o: Objective) -> &'static str {
     match o {
         Objective::Itae => "itae",
         Objective::SettlingTime => "settling-time",
+    }
+}
+
+/// The spelling of a robust aggregate in a scenario file.
+pub(crate) fn aggregate_name(a: Aggregate) -> &'static str {
+    match a {
+        Aggregate::Mean => "mean",
+        Aggregate::Worst => "worst",
     }
 }
 

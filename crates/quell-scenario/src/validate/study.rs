@@ -11,15 +11,17 @@ use super::Checker;
 use crate::error::{Problem, ScenarioError, number, numbers, string};
 use crate::model::{
     AmplifierSettings, ControlLaw, ControllerSetting, FeedbackSetting, PlantSettings, RigSettings,
-    TestSetting, TuningSettings,
+    RobustSettings, TestSetting, TuningSettings,
 };
 use crate::raw::{
-    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRolloff,
-    RawTest, RawTuning,
+    RawAmplifier, RawBounds, RawController, RawDaq, RawLaser, RawLoopLimits, RawPlant, RawRig, RawRobust,
+    RawRolloff, RawTest, RawTuning,
 };
 use quell_rig::plant::ConfigError;
 use quell_rig::rig::{DaqConfig, ExciterConfig, LaserConfig, MfcSensorConfig, PidGains, RolloffSpec};
-use quell_rig::tuning::{GaConfig, GainBounds, LoopLimits, Objective, ObjectiveWeights, SearchScale};
+use quell_rig::tuning::{
+    Aggregate, GaConfig, GainBounds, LoopLimits, Objective, ObjectiveWeights, SearchScale,
+};
 
 /// Capacitance standing in for a patch's own while the amplifier rules are checked [F].
 const PLACEHOLDER_CAPACITANCE_F: f64 = 1e-9;
@@ -294,6 +296,7 @@ fn law(c: &Checker<'_>, base: &str, r: &RawController) -> Result<ControlLaw, Sce
 }
 
 const OBJECTIVES: &[&str] = &["itae", "settling-time"];
+const AGGREGATES: &[&str] = &["mean", "worst"];
 const SCALES: &[&str] = &["log", "linear"];
 
 pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSettings, ScenarioError> {
@@ -342,7 +345,19 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
                 r.spillover_weight.unwrap_or(g.weights.spillover),
             )?,
         },
-        aggregate: g.aggregate,
+        aggregate: match r.robust.as_ref().and_then(|b| b.aggregate.as_deref()) {
+            Some(name) => c.choice(
+                "tuning.robust.aggregate",
+                name,
+                |n| match n {
+                    "mean" => Some(Aggregate::Mean),
+                    "worst" => Some(Aggregate::Worst),
+                    _ => None,
+                },
+                AGGREGATES,
+            )?,
+            None => g.aggregate,
+        },
         saturation_penalty: c.finite(
             "tuning.saturation_penalty",
             r.saturation_penalty.unwrap_or(g.saturation_penalty),
@@ -372,6 +387,7 @@ pub(super) fn tuning(c: &Checker<'_>, raw: Option<RawTuning>) -> Result<TuningSe
     Ok(TuningSettings {
         ga,
         loop_limits: loop_limits(c, r.loop_limits.unwrap_or_default())?,
+        robust: robust(c, r.robust.unwrap_or_default())?,
         rolloff: r.rolloff.map(|raw| rolloff(c, raw)).transpose()?,
         phase_margin_deg,
         filter_ratio: c.positive("tuning.filter_ratio", r.filter_ratio.unwrap_or(d.filter_ratio))?,
@@ -403,6 +419,37 @@ fn rolloff(c: &Checker<'_>, r: RawRolloff) -> Result<RolloffSpec, ScenarioError>
             "tuning.rolloff.damping_ratio",
             r.damping_ratio.unwrap_or(std::f64::consts::FRAC_1_SQRT_2),
         )?,
+    })
+}
+
+/// `[tuning.robust]` (its `aggregate` is read with the GA's settings): every spread in
+/// [0, 1).
+fn robust(c: &Checker<'_>, r: RawRobust) -> Result<RobustSettings, ScenarioError> {
+    let d = RobustSettings::default();
+    let spread = |key: &str, v: Option<f64>, default: f64| -> Result<f64, ScenarioError> {
+        let path = format!("tuning.robust.{key}");
+        let x = c.non_negative(&path, v.unwrap_or(default))?;
+        if x >= 1.0 {
+            return Err(c.invalid(
+                &path,
+                number(x),
+                Problem::OutOfRange {
+                    min: 0.0,
+                    max: 1.0,
+                    closed: false,
+                },
+            ));
+        }
+        Ok(x)
+    };
+    Ok(RobustSettings {
+        samples: r.samples.unwrap_or(d.samples),
+        thickness: spread("thickness", r.thickness, d.thickness)?,
+        modulus: spread("modulus", r.modulus, d.modulus)?,
+        hinge_stiffness: spread("hinge_stiffness", r.hinge_stiffness, d.hinge_stiffness)?,
+        damping: spread("damping", r.damping, d.damping)?,
+        delay_samples: r.delay_samples.unwrap_or(d.delay_samples),
+        seed: r.seed.unwrap_or(d.seed),
     })
 }
 

@@ -20,6 +20,7 @@ mod plants;
 mod progress;
 mod references;
 mod result;
+mod robust;
 mod runs;
 mod settings;
 mod shapes;
@@ -33,6 +34,7 @@ pub use result::{
     Authority, Check, Confirmation, ControllerId, ControllerLoop, Controllers, ModeShape, NamedController,
     PanelGrid, PatchOutline, RigModelSummary, Run, StudyResult, TestSummary, Timing, TuningSummary,
 };
+pub use robust::{SampleDraw, draw, perturbed};
 pub use settings::JobConfig;
 
 use std::time::Instant;
@@ -104,10 +106,27 @@ pub fn run_study(
         rolloff: settings.rolloff.map(|r| r.law()),
         ..initial.config
     };
-    let plants = [TuningPlant {
+    let mut plants = vec![TuningPlant {
         rig: rig.clone(),
         guard: Some(guard),
     }];
+    plants.extend(robust::sampled_plants(scenario, &rig, settings.loop_limits)?);
+    if plants.len() > 1 {
+        let r = &study.tuning.robust;
+        notes.push(format!(
+            "the GA scored every candidate on the nominal plant and {} sampled plants ({:?} of \
+             the scores; relative spreads: thickness {}, moduli {}, hinge springs {}, damping {}; \
+             up to {} extra samples of DAQ delay; seed {})",
+            plants.len() - 1,
+            settings.ga.aggregate,
+            r.thickness,
+            r.modulus,
+            r.hinge_stiffness,
+            r.damping,
+            r.delay_samples,
+            r.seed
+        ));
+    }
     let ga = tune_pid_ga(
         &plants,
         &settings.tuning_tests,
