@@ -89,7 +89,7 @@ fn plate(clamped: bool) -> (Model, Vec<Patch>) {
             spec(
                 "exciter",
                 PatchKind::Custom(Box::new(pzt_film())),
-                Role::Disturbance,
+                Role::Exciter,
                 Side::Top,
                 [0.22, 0.05],
                 -15.0,

@@ -169,11 +169,14 @@ fn nominal_loop_reproduces_the_offline_simulation() {
         &Default::default(),
     )
     .unwrap();
-    assert!((m.peak_control_v - offline.peak_control_v).abs() <= 0.05 * offline.peak_control_v);
+    assert!(
+        (m.peak_actuator_deviation_v - offline.peak_actuator_deviation_v).abs()
+            <= 0.05 * offline.peak_actuator_deviation_v
+    );
     eprintln!(
         "nominal: live settling {live:.4} s, offline {reference:.4} s; peak {:.2} V vs {:.2} V; round trip p99 {:.0} us, latency p99 {:.0} us, late {}",
-        m.peak_control_v,
-        offline.peak_control_v,
+        m.peak_actuator_deviation_v,
+        offline.peak_actuator_deviation_v,
         1e6 * o.device.round_trip.p99_s,
         1e6 * o.runtime.latency.p99_s,
         o.runtime.late

@@ -6,9 +6,10 @@ use std::path::Path;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quell_control::lti::TransferFunction;
-use quell_control::tune::{PidStructure, PidTuneConfig, PidTuning, tune_pid};
+use quell_control::tune::{PidTuneConfig, tune_pid};
 use quell_ident::record::{ChannelSelector, Format, Record, parse_record};
-use quell_ident::{ErrorKind, FreeDecay, FreeDecayConfig, IdentError, Polarity, identify_free_decay};
+use quell_ident::{ErrorKind, FreeDecayConfig, IdentError, Polarity, identify_free_decay};
+use quell_study::documents;
 use serde_json::{Value, json};
 
 use crate::convert::{array, json_to_py};
@@ -65,38 +66,6 @@ pub fn read_record<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<B
     Ok(out)
 }
 
-fn decay_json(d: &FreeDecay) -> Value {
-    let peaks: Vec<Value> = d
-        .peaks
-        .iter()
-        .map(|p| {
-            json!({ "time_s": p.time_s, "amplitude": p.amplitude, "std_error": p.std_error,
-                    "cycle": p.cycle, "crest": p.crest })
-        })
-        .collect();
-    let h = d.second_order();
-    let t = &d.two_point;
-    json!({
-        "method": "free_decay",
-        "damping_ratio": d.damping_ratio,
-        "damping_ratio_std_error": d.damping_ratio_std_error,
-        "period_s": d.period_s,
-        "frequency_hz": d.frequency_hz,
-        "spectral_frequency_hz": d.spectral_frequency_hz,
-        "natural_frequency_rad_s": d.natural_frequency_rad_s,
-        "decay_rate_per_s": d.decay_rate_per_s,
-        "transfer_function": { "num": h.numerator(), "den": h.denominator() },
-        "peaks_used": d.peaks.len(),
-        "two_point": {
-            "damping_ratio": t.damping_ratio,
-            "period_s": t.period_s,
-            "frequency_hz": t.frequency_hz,
-            "natural_frequency_rad_s": t.natural_frequency_rad_s,
-        },
-        "peaks": peaks,
-    })
-}
-
 fn config(both_signs: bool) -> FreeDecayConfig {
     FreeDecayConfig {
         polarity: if both_signs {
@@ -137,7 +106,7 @@ pub fn identify<'py>(
             )));
         }
         let d = identify_free_decay(&y, fs, &config(both_signs)).map_err(|e| ident_failure(e, "y", None))?;
-        let mut doc = decay_json(&d);
+        let mut doc = documents::free_decay(&d);
         doc["sample_rate_hz"] = json!(fs);
         doc["samples"] = json!(y.len());
         doc["warnings"] = json!(d.warnings);
@@ -173,7 +142,7 @@ pub fn identify_record<'py>(
             .map_err(|e| ident_failure(e, &context, Some(&shown)))?;
         let mut warnings = record.warnings.clone();
         warnings.extend(d.warnings.iter().cloned());
-        let mut doc = decay_json(&d);
+        let mut doc = documents::free_decay(&d);
         doc["file"] = json!(shown);
         doc["channel"] = json!(ch.name);
         doc["sample_rate_hz"] = json!(fs);
@@ -182,40 +151,6 @@ pub fn identify_record<'py>(
         Ok(doc)
     });
     json_to_py(py, &to_py(py, doc)?)
-}
-
-fn tuning_json(t: &PidTuning) -> Value {
-    let gm = t.margins.gain_margin();
-    let crossings: Vec<Value> = t
-        .margins
-        .phase_crossovers
-        .iter()
-        .map(|c| json!({ "frequency_rad_s": c.frequency_rad_s, "gain_margin_db": 20.0 * c.margin.log10() }))
-        .collect();
-    let poles: Vec<Value> = t
-        .closed_loop_poles
-        .iter()
-        .map(|p| json!({ "re": p.re, "im": p.im }))
-        .collect();
-    json!({
-        "form": "C(s) = P + I/s + D*N*s/(s + N)",
-        "kp": t.gains.kp, "ki": t.gains.ki, "kd": t.gains.kd, "n": t.n_rad_s,
-        "structure": match t.structure { PidStructure::Pid => "pid", PidStructure::Pi => "pi" },
-        "phase_margin_deg": t.margins.phase_margin_deg(),
-        "gain_margin_db": t.margins.gain_margin_db(),
-        "crossover_rad_s": t.crossover_rad_s,
-        "phase_crossover_rad_s": gm.map(|c| c.frequency_rad_s),
-        "phase_crossovers": crossings,
-        "closed_loop_poles": poles,
-        "step": {
-            "rise_time_s": t.step.rise_time_s,
-            "overshoot_pct": t.step.overshoot_pct,
-            "settling_time_s": t.step.settling_time_s,
-            "peak": t.step.peak,
-            "peak_time_s": t.step.peak_time_s,
-        },
-        "search_range_rad_s": [t.search_range_rad_s.0, t.search_range_rad_s.1],
-    })
 }
 
 fn tuning(num: Vec<f64>, den: Vec<f64>, pm: f64, max_crossover: Option<f64>) -> Outcome<Value> {
@@ -259,7 +194,7 @@ fn tuning(num: Vec<f64>, den: Vec<f64>, pm: f64, max_crossover: Option<f64>) -> 
         quell_control::ErrorKind::Input => Failure::value(format!("tuning failed: {e}")),
         _ => Failure::numerical(format!("tuning failed: {e}")),
     })?;
-    Ok(tuning_json(&t))
+    Ok(documents::pid_tuning(&t))
 }
 
 /// PID auto-tuning on H(s) = num/den (coefficients highest power first) for a phase margin

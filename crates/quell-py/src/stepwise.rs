@@ -4,7 +4,7 @@
 //! reduced modal state space (the study layer's ZOH-sampled [`StateSpacePlant`]). Both read the
 //! same outputs: each probe's displacement along its panel's reference normal [m] and each
 //! sensor patch's open-circuit voltage [V], absolute (the reduced model adds its operating
-//! point), and take the same inputs: the voltage of each actuator or disturbance patch [V]
+//! point), and take the same inputs: each actuator or exciter patch's deviation from the scenario's voltage loads on it [V]
 //! (the reduced model also the factor of each scenario load, `load[i]`).
 
 use std::sync::Mutex;
@@ -71,9 +71,9 @@ impl Full {
     fn step(&mut self, u: &[f64], y: &mut [f64]) -> Outcome<()> {
         let channels = &self.channels;
         self.cell.with_dependent_mut(|_, sim| {
-            let volts = sim.extra_volts_mut();
+            let deviation_v = sim.deviation_v_mut();
             for (&c, &v) in channels.iter().zip(u) {
-                volts[c] = v;
+                deviation_v[c] = v;
             }
             sim.step().map(|_| ()).map_err(simulation_failure)
         })?;

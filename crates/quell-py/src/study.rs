@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quell_report::OutputFolder;
 use quell_scenario::Scenario;
-use quell_study::job::{JobConfig, JobError, StudyResult, run_study as job_run_study};
+use quell_study::job::{JobConfig, JobError, StudyResult, error_message, run_study as job_run_study};
 use quell_study::report::{self, Meta};
 
 use crate::convert::json_to_py;
@@ -16,26 +16,12 @@ use crate::errors::{Failure, Outcome};
 use crate::scenario::PyScenario;
 use crate::task::{self, Control};
 
-/// The message of a job error with its causes, as the CLI prints it.
-fn message(e: &(dyn std::error::Error + 'static)) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        let part = cause.to_string();
-        if !text.contains(&part) {
-            text = format!("{text}: {part}");
-        }
-        source = cause.source();
-    }
-    text
-}
-
 /// A study-layer error as the Python exception the CLI's exit code corresponds to.
 pub(crate) fn job_failure(e: JobError) -> Failure {
     if e.is_input() {
-        Failure::value(message(&e))
+        Failure::value(e.message())
     } else {
-        Failure::numerical(message(&e))
+        Failure::numerical(e.message())
     }
 }
 
@@ -98,7 +84,7 @@ pub fn run_study<'py>(
     // Claim the folder first: a path that cannot hold a result fails before the long job.
     let folder = out_dir
         .as_ref()
-        .map(|dir| OutputFolder::create(dir).map_err(|e| Failure::value(message(&e)).into_py_err(py)))
+        .map(|dir| OutputFolder::create(dir).map_err(|e| Failure::value(error_message(&e)).into_py_err(py)))
         .transpose()?;
     let result = task::run(py, "study", progress, move |c| study(&s, config, threads, c))?;
     let meta = Meta {
@@ -133,8 +119,8 @@ pub fn run_study<'py>(
         d.set_item("laser_mm", r.laser_mm.into_pyarray(py))?;
         d.set_item("measurement_mm", r.measurement_mm.into_pyarray(py))?;
         d.set_item("command_v", r.command_v.into_pyarray(py))?;
-        d.set_item("control_v", r.control_v.into_pyarray(py))?;
-        d.set_item("exciter_v", r.exciter_v.into_pyarray(py))?;
+        d.set_item("control_v", r.actuator_deviation_v.into_pyarray(py))?;
+        d.set_item("exciter_v", r.exciter_deviation_v.into_pyarray(py))?;
         d.set_item("power_w", r.power_w.into_pyarray(py))?;
         let sensors = PyList::empty(py);
         for s in r.sensor_v {
@@ -154,7 +140,7 @@ fn write_folder(
     result: &StudyResult,
     meta: &Meta,
 ) -> PyResult<serde_json::Value> {
-    let fail = |e: &(dyn std::error::Error + 'static)| Failure::value(message(e)).into_py_err(py);
+    let fail = |e: &(dyn std::error::Error + 'static)| Failure::value(error_message(e)).into_py_err(py);
     let (summary, _written) = py
         .detach(|| report::write(&folder, result, meta))
         .map_err(|e| fail(&e))?;

@@ -185,8 +185,15 @@ fn the_amplifier_never_leaves_its_window_and_counts_clamps() {
     let record = run_test(&mut rig, &test, Some(&mut vf)).unwrap();
     let (lo, hi) = rig.config().amplifier.deviation_window_v();
     assert_eq!((lo, hi), (-1000.0, 1000.0));
-    let max_dev = record.control_v.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let outside = record.control_v.iter().filter(|&&v| v < lo || v > hi).count();
+    let max_dev = record
+        .actuator_deviation_v
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let outside = record
+        .actuator_deviation_v
+        .iter()
+        .filter(|&&v| v < lo || v > hi)
+        .count();
     eprintln!(
         "window: max |V − bias| = {max_dev} V, clamped samples {}",
         record.clamped_samples
@@ -219,7 +226,7 @@ fn the_amplifier_power_stays_within_its_limit() {
     let c = rig.config().amplifier.load_capacitance_f;
     let s = |dev: f64| (500.0 + dev) * (500.0 + dev).abs();
     let from_voltages = record
-        .control_v
+        .actuator_deviation_v
         .windows(2)
         .map(|w| c * (s(w[1]) - s(w[0])).abs() / (2.0 * T))
         .fold(0.0_f64, f64::max);

@@ -108,7 +108,7 @@
 //! |---|---|---|---|
 //! | `name` | string | required | non-empty, unique among patches |
 //! | `kind` | string | required | `M5628-P1`, `M4312-P1` or `custom` |
-//! | `role` | string | required | `actuator` (driven by the controller), `sensor` (read out, never driven), `disturbance` (driven by the exciter signal) |
+//! | `role` | string | required | `actuator` (driven by the controller), `sensor` (read out, never driven), `exciter` (driven by the exciter signal; `disturbance`, its older name, reads the same) |
 //! | `panel` | string | required | a panel's name |
 //! | `side` | string | required | `top` (the face the panel normal points to) or `bottom` |
 //! | `center_m` | [float; 2], m, panel coordinates (ξ, η) of the active area's centre | required | inside the panel within [`POINT_TOLERANCE_M`] |

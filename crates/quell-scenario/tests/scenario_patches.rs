@@ -11,7 +11,7 @@ use quell_scenario::{
 };
 
 /// A valid scenario with a catalog actuator, a custom d31 sensor, a custom interdigitated
-/// disturbance patch and two voltage loads; tests edit one snippet of it.
+/// exciter patch (spelled `disturbance`, the older name) and two voltage loads; tests edit one snippet of it.
 const BASE: &str = r#"schema_version = 1
 name = "patched"
 
@@ -141,7 +141,7 @@ fn base_parses_to_the_values_written() {
     );
     assert_eq!(sensor.capacitance_f, 12e-9);
     let shaker = &s.patches[2];
-    assert_eq!(shaker.role, Role::Disturbance);
+    assert_eq!(shaker.role, Role::Exciter);
     assert_eq!(shaker.angle_deg, 90.0);
     assert_eq!((shaker.min_voltage_v, shaker.max_voltage_v), (-200.0, 800.0));
     let PatchKind::Custom(custom) = &shaker.kind else {
@@ -223,6 +223,18 @@ fn patches_and_voltage_loads_round_trip() {
     assert_eq!(back, s);
 }
 
+#[test]
+fn exciter_and_its_older_name_disturbance_read_the_same() {
+    let old = accepts(BASE);
+    let new = accepts(&edit("role = \"disturbance\"", "role = \"exciter\""));
+    assert_eq!(old.patches[2].role, Role::Exciter);
+    assert_eq!(new, old);
+    // Files are written with the canonical word only.
+    let text = old.to_toml_string();
+    assert!(text.contains("role = \"exciter\""), "{text}");
+    assert!(!text.contains("disturbance"), "{text}");
+}
+
 // ---- names, kinds and references ----
 
 #[test]
@@ -250,7 +262,7 @@ fn unknown_role_is_rejected() {
         "patches[1].role",
         "\"observer\"",
         "observer",
-        |p| matches!(p, Problem::UnknownChoice { expected } if *expected == ["actuator", "sensor", "disturbance"]),
+        |p| matches!(p, Problem::UnknownChoice { expected } if *expected == ["actuator", "sensor", "exciter"]),
     );
 }
 

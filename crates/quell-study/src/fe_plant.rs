@@ -6,7 +6,7 @@
 //! - [`FullFePlant`]: the full nonlinear ANCF model stepped by generalized-α at the DAQ rate.
 //!   It starts at rest in the static equilibrium under the model's own (constant) loads — on
 //!   the rig, the amplifier bias on every driven patch as voltage loads and gravity if the rig
-//!   has it ([`crate::job`]'s rig model) — holds `Drive::extra_volts = input` (the deviations
+//!   has it ([`crate::job`]'s rig model) — holds `Drive::deviation_v = input` (the deviations
 //!   from the bias) over each sample with those loads on, and outputs the deviations from that
 //!   equilibrium. Slow (one implicit step per sample): the
 //!   study uses it to confirm the tuned controller. Its damping is the model's own (Rayleigh
@@ -24,7 +24,7 @@
 //! barely excites.
 //!
 //! Both follow the channel layout of [`quell_rig::plant`]: inputs `[actuator patches…, the one
-//! disturbance patch]` \[V\] in scenario order, outputs `[laser probe, sensor patches…]`. The
+//! exciter patch]` \[V\] in scenario order, outputs `[laser probe, sensor patches…]`. The
 //! laser reads the probe's displacement along its panel's reference normal \[m\]; a sensor its
 //! open-circuit voltage V = −Q/C_p \[V\] (`quell_fem::piezo::sensor_voltage`). The model's loads
 //! set the operating point of both: the reduced model is linearised about their static
@@ -62,10 +62,10 @@ pub enum FePlantError {
         /// The probes that exist, comma-separated.
         known: String,
     },
-    /// The model needs exactly one disturbance patch (the exciter).
-    #[error("the rig needs exactly one disturbance patch (the exciter), the scenario has {count}")]
+    /// The model needs exactly one exciter patch.
+    #[error("the rig needs exactly one exciter patch (role = \"exciter\"), the scenario has {count}")]
     ExciterCount {
-        /// Disturbance patches found.
+        /// Exciter patches found.
         count: usize,
     },
     /// The biased equilibrium or the initial state could not be computed.
@@ -124,8 +124,9 @@ pub struct FullFePlant<'a> {
     sensors: Vec<&'a Patch>,
     /// Model channel of each plant input (actuators, then the exciter).
     input_channels: Vec<usize>,
-    /// Extra volts of every model channel: the held inputs [V].
-    volts: Vec<f64>,
+    /// The deviation of every model channel (the held inputs on the input channels, 0 on the
+    /// others) \[V\].
+    deviation_v: Vec<f64>,
     probe: usize,
     axis: [f64; 3],
     /// A modal damping force added to the model's forces, if any.
@@ -182,7 +183,7 @@ impl<'a> FullFePlant<'a> {
             })?;
         let with_role = |role: Role| built.patches.iter().filter(move |p| p.role == role);
         let actuators: Vec<&Patch> = with_role(Role::Actuator).collect();
-        let exciters: Vec<&Patch> = with_role(Role::Disturbance).collect();
+        let exciters: Vec<&Patch> = with_role(Role::Exciter).collect();
         let [exciter] = exciters[..] else {
             return Err(FePlantError::ExciterCount {
                 count: exciters.len(),
@@ -220,7 +221,7 @@ impl<'a> FullFePlant<'a> {
                 sensors: sensors.iter().map(|p| p.name.clone()).collect(),
             },
             sensors,
-            volts: model.zero_volts(),
+            deviation_v: model.zero_volts(),
             probe,
             axis: model.mesh().panels[panel].normal(),
             damping,
@@ -292,7 +293,7 @@ impl Plant for FullFePlant<'_> {
 
     fn reset(&mut self) {
         self.state = self.equilibrium.clone();
-        self.volts.fill(0.0);
+        self.deviation_v.fill(0.0);
         self.steps = 0;
     }
 
@@ -304,11 +305,11 @@ impl Plant for FullFePlant<'_> {
         assert_eq!(inputs.len(), self.input_channels.len(), "plant inputs");
         assert_eq!(outputs.len(), self.channels.n_outputs(), "plant outputs");
         for (&c, &u) in self.input_channels.iter().zip(inputs) {
-            self.volts[c] = u;
+            self.deviation_v[c] = u;
         }
         let drive = Drive {
             model: self.model,
-            extra_volts: self.volts.clone(),
+            deviation_v: self.deviation_v.clone(),
             load_gain: 1.0,
         };
         let t_end = (self.steps + 1) as f64 * self.sample_time_s;

@@ -8,6 +8,7 @@ pub mod analysis;
 pub mod bench;
 pub mod build;
 pub mod calibrate;
+pub mod documents;
 pub mod fe_plant;
 pub mod job;
 pub mod placement;

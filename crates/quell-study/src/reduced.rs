@@ -4,7 +4,7 @@
 //! channel tables that name every input and output. Also the conversion to
 //! `quell_control::lti::StateSpace` and the rig's plant layout.
 //!
-//! Inputs (columns of B, D): one per actuator and disturbance patch (its voltage \[V\], added to
+//! Inputs (columns of B, D): one per actuator and exciter patch (its voltage \[V\], added to
 //! the channel voltage), then one per model load (its load factor \[1\], a deviation from the
 //! factor at the linearisation point: 0 about the reference, 1 about the static equilibrium).
 //! Outputs (rows of C, D): the displacement of every probe along its panel's reference normal
@@ -87,7 +87,7 @@ pub enum InputKind {
     PatchVoltage {
         /// Patch index.
         patch: usize,
-        /// Actuator or disturbance.
+        /// Actuator or exciter.
         role: Role,
     },
     /// Factor of model load `index` \[1\].
@@ -172,10 +172,12 @@ pub enum ReducedError {
         /// The name asked for.
         name: String,
     },
-    /// The rig's plant layout needs exactly one disturbance patch.
-    #[error("reduced model: {count} disturbance patches; the plant layout needs exactly one")]
+    /// The rig's plant layout needs exactly one exciter patch.
+    #[error(
+        "reduced model: {count} exciter patches (role = \"exciter\"); the plant layout needs exactly one"
+    )]
     ExciterCount {
-        /// Disturbance patches found.
+        /// Exciter patches found.
         count: usize,
     },
     /// Statics, modal analysis or reduction failed.
@@ -433,7 +435,7 @@ impl ReducedModel {
     }
 
     /// The rig's plant layout (see `quell_rig::plant`): inputs [actuator patches…, the one
-    /// disturbance patch] \[V\], outputs [the probe `laser_probe` (displacement along the panel
+    /// exciter patch] \[V\], outputs [the probe `laser_probe` (displacement along the panel
     /// normal) \[m\], sensor patches…] \[V\]; channel names are patch and probe names.
     pub fn plant_model(&self, laser_probe: &str) -> Result<(StateSpace, PlantChannels), ReducedError> {
         let patch_inputs = |wanted: Role| -> Vec<usize> {
@@ -442,7 +444,7 @@ impl ReducedModel {
                 .collect()
         };
         let actuators = patch_inputs(Role::Actuator);
-        let exciters = patch_inputs(Role::Disturbance);
+        let exciters = patch_inputs(Role::Exciter);
         let [exciter] = exciters[..] else {
             return Err(ReducedError::ExciterCount {
                 count: exciters.len(),

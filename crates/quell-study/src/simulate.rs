@@ -198,11 +198,11 @@ impl<'a> Simulation<'a> {
         &self.state
     }
 
-    /// The voltage of every patch channel added to the model's own voltage loads \[V\], indexed
-    /// by [`Patch::channel`]; what is set here acts from the next [`step`](Self::step) (a
-    /// caller's own controller driving the actuators).
-    pub fn extra_volts_mut(&mut self) -> &mut [f64] {
-        &mut self.drive.extra_volts
+    /// The deviation of every patch channel (its voltage minus the model's own voltage loads on
+    /// it) \[V\], indexed by [`Patch::channel`]; what is set here acts from the next
+    /// [`step`](Self::step) (a caller's own controller driving the actuators).
+    pub fn deviation_v_mut(&mut self) -> &mut [f64] {
+        &mut self.drive.deviation_v
     }
 
     /// Advances one output step; a failure names the time and the coordinate.

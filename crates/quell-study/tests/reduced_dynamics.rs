@@ -1,6 +1,6 @@
 //! Full nonlinear model against the reduced model in time: the single board (with Rayleigh
 //! damping ζ = 0.023 at 2.36 Hz) driven by a smoothly started sine on actuator act-root-1,
-//! integrated by generalized-α (dt = 1 ms, ρ∞ = 0.9, 5 s) with `Drive::extra_volts` set at
+//! integrated by generalized-α (dt = 1 ms, ρ∞ = 0.9, 5 s) with `Drive::deviation_v` set at
 //! every step, against the 10-mode reduced model (static correction on) stepped by its exact
 //! zero-order-hold discretisation at 1 ms. Compared: the peak tip displacement over the run
 //! and the phase of a sine fitted over the last 2 s, and every sample against the peak.
@@ -51,7 +51,7 @@ fn full_response(amplitude_v: f64, frequency_hz: f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(steps + 1);
     out.push(0.0);
     for k in 0..steps {
-        drive.extra_volts[channel] = drive_volts(amplitude_v, frequency_hz, (k + 1) as f64 * DT_S);
+        drive.deviation_v[channel] = drive_volts(amplitude_v, frequency_hz, (k + 1) as f64 * DT_S);
         integrator.step(&drive, &mut state).unwrap();
         out.push(model.probe_displacement(&state.q, tip)[2]);
     }

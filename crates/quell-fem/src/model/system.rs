@@ -13,25 +13,27 @@ use super::Model;
 pub struct Drive<'a> {
     /// The model.
     pub model: &'a Model,
-    /// Voltage of each channel added to the scenario's voltage loads \[V\].
-    pub extra_volts: Vec<f64>,
+    /// Each channel's deviation: its voltage minus the sum of the scenario's voltage loads on
+    /// it \[V\], added to them (on the rig, whose amplifier bias is a voltage load, the deviation
+    /// from the bias).
+    pub deviation_v: Vec<f64>,
     /// Factor on every scenario load, times its time function (1 = as specified).
     pub load_gain: f64,
 }
 
 impl<'a> Drive<'a> {
-    /// The model with its own loads and no extra voltage.
+    /// The model with its own loads and no deviation.
     pub fn new(model: &'a Model) -> Self {
         Self {
             model,
-            extra_volts: model.zero_volts(),
+            deviation_v: model.zero_volts(),
             load_gain: 1.0,
         }
     }
 
     fn inputs_at(&self, t_s: f64) -> (Vec<f64>, Vec<f64>) {
         let factors = self.model.load_factors_at(t_s, self.load_gain);
-        let volts = self.model.load_volts(&factors, Some(&self.extra_volts));
+        let volts = self.model.load_volts(&factors, Some(&self.deviation_v));
         (factors, volts)
     }
 }

@@ -18,8 +18,8 @@ pub enum Role {
     Actuator,
     /// Read out (its channel stays at 0 V in the mechanics).
     Sensor,
-    /// Driven by the disturbance (exciter) signal.
-    Disturbance,
+    /// Driven by the exciter signal (the disturbance the controller damps).
+    Exciter,
 }
 
 /// The face of the panel a patch is bonded to.

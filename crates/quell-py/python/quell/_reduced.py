@@ -42,7 +42,7 @@ class ReducedModel:
     """ẋ = A x + B u, y = C x + D u: the scenario's model reduced to its lowest modes.
 
     States x = [η; η̇] (modal coordinates of mass-normalised modes, then their rates).
-    Inputs: the voltage of each actuator or disturbance patch [V], then the factor of each
+    Inputs: the voltage of each actuator or exciter patch [V], then the factor of each
     scenario load ``load[i]`` [1]. Outputs: each probe's displacement along its panel's
     reference normal [m], then each sensor patch's open-circuit voltage [V]; both deviations
     from :attr:`operating_point`.

@@ -30,7 +30,7 @@ pub use state_space::substep_count;
 pub struct PlantChannels {
     /// Control actuator patches (inputs 0 … m−1).
     pub actuators: Vec<String>,
-    /// The disturbance exciter patch (input m).
+    /// The exciter patch (input m).
     pub exciter: String,
     /// The laser probe point (output 0).
     pub laser: String,

@@ -131,8 +131,10 @@ pub struct TestMetrics {
     pub settling: Option<SettlingMetric>,
     /// Residual amplitude.
     pub residual: ResidualMetric,
-    /// Largest |actuator deviation from the bias| \[V\].
-    pub peak_control_v: f64,
+    /// Largest |first actuator's deviation| (voltage at the patch minus the bias) \[V\].
+    /// Serialised as `peak_control_v`, the key of the files written before the rename.
+    #[serde(rename = "peak_control_v")]
+    pub peak_actuator_deviation_v: f64,
     /// Largest power into the actuator patches \[W\].
     pub peak_power_w: f64,
     /// Samples with an actuator command clamped to the window.
@@ -231,7 +233,7 @@ pub fn evaluate(record: &TestRecord, config: &MetricsConfig) -> Result<TestMetri
             envelope_mean_mm: residual.envelope_mean,
             rms_sqrt2_mm: residual.rms_sqrt2,
         },
-        peak_control_v: max_abs(&record.control_v),
+        peak_actuator_deviation_v: max_abs(&record.actuator_deviation_v),
         peak_power_w: max_abs(&record.power_w),
         clamped_samples: record.clamped_samples,
         exciter_clamped_samples: record.exciter_clamped_samples,

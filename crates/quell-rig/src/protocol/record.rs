@@ -26,12 +26,16 @@ pub struct TestRecord {
     pub measurement_mm: Vec<f64>,
     /// Each MFC sensor's DAQ voltage \[V\], one series per sensor.
     pub sensor_v: Vec<Vec<f64>>,
-    /// Controller output [V at the DAQ].
+    /// The command: the controller's output [V at the DAQ output].
     pub command_v: Vec<f64>,
-    /// First actuator's voltage deviation from the bias \[V\].
-    pub control_v: Vec<f64>,
-    /// Exciter voltage deviation from its bias \[V\].
-    pub exciter_v: Vec<f64>,
+    /// First actuator's deviation: the voltage at the patch minus the bias \[V\]. Serialised as
+    /// `control_v`, the key (and CSV column) of the files written before the rename.
+    #[serde(rename = "control_v")]
+    pub actuator_deviation_v: Vec<f64>,
+    /// The exciter's deviation: the voltage at the exciter patch minus its bias \[V\].
+    /// Serialised as `exciter_v`, the key of the files written before the rename.
+    #[serde(rename = "exciter_v")]
+    pub exciter_deviation_v: Vec<f64>,
     /// Power into the actuator patches \[W\].
     pub power_w: Vec<f64>,
     /// Samples with an actuator command clamped to the window.
@@ -56,8 +60,8 @@ impl TestRecord {
             measurement_mm: Vec::new(),
             sensor_v: vec![Vec::new(); sensors],
             command_v: Vec::new(),
-            control_v: Vec::new(),
-            exciter_v: Vec::new(),
+            actuator_deviation_v: Vec::new(),
+            exciter_deviation_v: Vec::new(),
             power_w: Vec::new(),
             clamped_samples: 0,
             exciter_clamped_samples: 0,
@@ -85,8 +89,8 @@ impl TestRecord {
             series.push(v);
         }
         self.command_v.push(s.command_v);
-        self.control_v.push(s.actuator_v);
-        self.exciter_v.push(s.exciter_v);
+        self.actuator_deviation_v.push(s.actuator_deviation_v);
+        self.exciter_deviation_v.push(s.exciter_deviation_v);
         self.power_w.push(s.power_w);
         self.clamped_samples += u64::from(s.clamped);
         self.exciter_clamped_samples += u64::from(s.exciter_clamped);

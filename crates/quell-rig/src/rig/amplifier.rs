@@ -93,7 +93,8 @@ impl AmplifierConfig {
 /// One amplifier sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Drive {
-    /// Output minus bias [V]: what the plant sees.
+    /// The deviation: the output (the voltage at the patch) minus the bias \[V\], what the
+    /// plant sees.
     pub deviation_v: f64,
     /// Power into the patch capacitance over the sample [W].
     pub power_w: f64,
@@ -127,10 +128,10 @@ impl Amplifier {
         self.signed_square = signed_square(self.config.bias_v);
     }
 
-    /// Drives the DAQ command `input_v` [V] for one sample.
-    pub(crate) fn drive(&mut self, input_v: f64) -> Drive {
+    /// Drives the DAQ command `command_v` [V at the DAQ output] for one sample.
+    pub(crate) fn drive(&mut self, command_v: f64) -> Drive {
         let c = &self.config;
-        let wanted = c.bias_v + c.gain_v_per_v * input_v;
+        let wanted = c.bias_v + c.gain_v_per_v * command_v;
         let target = wanted.clamp(c.min_output_v, c.max_output_v);
         let change = (signed_square(target) - self.signed_square).clamp(-self.budget, self.budget);
         self.signed_square += change;

@@ -112,12 +112,15 @@ pub struct RigSample {
     pub laser_mm: f64,
     /// The feedback signal given to the controller \[mm\].
     pub measurement_mm: f64,
-    /// The controller's output at t_k [V at the DAQ] (0 without a controller).
+    /// The command: the controller's output at t_k, before the computation delay and the DAQ
+    /// output's quantisation [V at the DAQ output] (0 without a controller).
     pub command_v: f64,
-    /// First actuator's voltage deviation from the bias held over [t_k, t_{k+1}) \[V\].
-    pub actuator_v: f64,
-    /// Exciter voltage deviation from its bias held over the sample \[V\].
-    pub exciter_v: f64,
+    /// First actuator's deviation: its actuator voltage (the voltage at the patch) minus the
+    /// amplifier's bias, held over [t_k, t_{k+1}) \[V\] (0 without actuators).
+    pub actuator_deviation_v: f64,
+    /// The exciter's deviation: the voltage at the exciter patch minus its bias, held over the
+    /// sample \[V\].
+    pub exciter_deviation_v: f64,
     /// Power into all actuator patches over the sample \[W\].
     pub power_w: f64,
     /// Whether any actuator command was clamped to the window.
@@ -141,7 +144,8 @@ pub struct Rig<P> {
     delay: Vec<f64>,
     delay_pos: usize,
     outputs: Vec<f64>,
-    inputs: Vec<f64>,
+    /// The plant's inputs: each actuator's deviation, then the exciter's \[V\].
+    deviation_v: Vec<f64>,
     sensor_v: Vec<f64>,
     samples: u64,
     clamped_samples: u64,
@@ -170,7 +174,7 @@ impl<P: Plant> Rig<P> {
             delay: vec![0.0; config.daq.delay_samples],
             delay_pos: 0,
             outputs: vec![0.0; 1 + n_sens],
-            inputs: vec![0.0; n_act + 1],
+            deviation_v: vec![0.0; n_act + 1],
             sensor_v: vec![0.0; n_sens],
             samples: 0,
             clamped_samples: 0,
@@ -258,7 +262,7 @@ impl<P: Plant> Rig<P> {
         self.delay.fill(0.0);
         self.delay_pos = 0;
         self.outputs.fill(0.0);
-        self.inputs.fill(0.0);
+        self.deviation_v.fill(0.0);
         self.sensor_v.fill(0.0);
         self.samples = 0;
         self.clamped_samples = 0;
@@ -304,7 +308,7 @@ impl<P: Plant> Rig<P> {
     /// let sample = rig.step(None, 1.0)?;
     /// assert_eq!(sample.time_s, 0.0);
     /// assert_eq!(sample.command_v, 0.0);
-    /// assert!((sample.exciter_v - 200.0).abs() < 0.1);
+    /// assert!((sample.exciter_deviation_v - 200.0).abs() < 0.1);
     /// assert_eq!(rig.samples(), 1);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -340,18 +344,18 @@ impl<P: Plant> Rig<P> {
                 return Err(RigError::NonFiniteCommand { what, time_s, value });
             }
         }
-        let written = daq.write(self.delayed(command_v));
+        let delayed_command_v = daq.write(self.delayed(command_v));
         let (mut power_w, mut clamped) = (0.0, false);
         for (j, amp) in self.actuators.iter_mut().enumerate() {
-            let drive = amp.drive(self.polarity[j] * written);
-            self.inputs[j] = drive.deviation_v;
+            let drive = amp.drive(self.polarity[j] * delayed_command_v);
+            self.deviation_v[j] = drive.deviation_v;
             power_w += drive.power_w;
             clamped |= drive.clamped;
         }
         let excitation = self.exciter.drive(daq.write(exciter_drive_v));
         let n_act = self.actuators.len();
-        self.inputs[n_act] = excitation.deviation_v;
-        self.plant.step(&self.inputs, &mut self.outputs)?;
+        self.deviation_v[n_act] = excitation.deviation_v;
+        self.plant.step(&self.deviation_v, &mut self.outputs)?;
         self.samples += 1;
         self.clamped_samples += u64::from(clamped);
         self.exciter_clamped_samples += u64::from(excitation.clamped);
@@ -363,8 +367,8 @@ impl<P: Plant> Rig<P> {
             laser_mm,
             measurement_mm,
             command_v,
-            actuator_v: if n_act > 0 { self.inputs[0] } else { 0.0 },
-            exciter_v: excitation.deviation_v,
+            actuator_deviation_v: if n_act > 0 { self.deviation_v[0] } else { 0.0 },
+            exciter_deviation_v: excitation.deviation_v,
             power_w,
             clamped,
             exciter_clamped: excitation.clamped,

@@ -9,7 +9,7 @@ use quell_fem::piezo::MFC_P1_VOLTAGE_WINDOW_V;
 use super::TimeFunction;
 
 /// What a patch is used for, and the face of the panel it is bonded to: the model's own types,
-/// spelled `actuator`, `sensor`, `disturbance` and `top`, `bottom` in files.
+/// spelled `actuator`, `sensor`, `exciter` (or `disturbance`, its older name) and `top`, `bottom` in files.
 pub use quell_fem::piezo::{Role, Side};
 
 /// A piezoelectric patch (an MFC) bonded to one face of a panel. It differs from

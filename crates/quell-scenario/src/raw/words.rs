@@ -18,9 +18,18 @@ pub(crate) trait Word: Copy + 'static {
     /// The spelling in a scenario file.
     fn word(self) -> &'static str;
 
-    /// The value spelled `name`, if any.
+    /// Older spellings still read, each with the value it means (none unless a word was
+    /// renamed); files are written with [`Word::word`], and messages list only those.
+    const ALIASES: &'static [(&'static str, Self)] = &[];
+
+    /// The value spelled `name` (or an alias of it), if any.
     fn from_word(name: &str) -> Option<Self> {
-        Self::ALL.iter().copied().find(|w| w.word() == name)
+        Self::ALL.iter().copied().find(|w| w.word() == name).or_else(|| {
+            Self::ALIASES
+                .iter()
+                .find(|(alias, _)| *alias == name)
+                .map(|&(_, w)| w)
+        })
     }
 
     /// Every spelling, in the order of [`Word::ALL`].
@@ -51,12 +60,14 @@ impl Word for SupportKind {
 }
 
 impl Word for Role {
-    const ALL: &'static [Self] = &[Role::Actuator, Role::Sensor, Role::Disturbance];
+    const ALL: &'static [Self] = &[Role::Actuator, Role::Sensor, Role::Exciter];
+    /// `disturbance`, the exciter's name before the two were made one.
+    const ALIASES: &'static [(&'static str, Self)] = &[("disturbance", Role::Exciter)];
     fn word(self) -> &'static str {
         match self {
             Role::Actuator => "actuator",
             Role::Sensor => "sensor",
-            Role::Disturbance => "disturbance",
+            Role::Exciter => "exciter",
         }
     }
 }
@@ -342,6 +353,10 @@ mod tests {
         words.sort_unstable();
         words.dedup();
         assert_eq!(words.len(), W::ALL.len());
+        for (alias, w) in W::ALIASES {
+            assert!(!words.contains(alias), "alias {alias:?} is also a word");
+            assert!(W::ALL.contains(w));
+        }
     }
 
     #[test]
@@ -357,6 +372,89 @@ mod tests {
         round_trip::<TimeTag>();
         round_trip::<ElectrodeTag>();
         round_trip::<InitialTag>();
+    }
+
+    /// `$ty`'s variants, named once: an exhaustive `match` over them (so a variant added to
+    /// the type does not compile until it is named here) and the same names checked to be in
+    /// `ALL` and to read back from their spelling. `ALL` is kept by hand; this is what keeps it
+    /// complete.
+    macro_rules! all_listed {
+        ($ty:ty: $($variant:path),+ $(,)?) => {{
+            let _exhaustive = |w: $ty| match w {
+                $($variant => ()),+
+            };
+            for w in [$($variant),+] {
+                assert!(<$ty as Word>::ALL.contains(&w), "{w:?} is missing from ALL");
+                assert_eq!(<$ty as Word>::from_word(w.word()), Some(w));
+            }
+        }};
+    }
+
+    #[test]
+    fn all_lists_every_edge() {
+        all_listed!(Edge: Edge::XMin, Edge::XMax, Edge::YMin, Edge::YMax);
+    }
+
+    #[test]
+    fn all_lists_every_support_kind() {
+        all_listed!(SupportKind: SupportKind::Clamped);
+    }
+
+    #[test]
+    fn all_lists_every_role() {
+        all_listed!(Role: Role::Actuator, Role::Sensor, Role::Exciter);
+    }
+
+    #[test]
+    fn all_lists_every_side() {
+        all_listed!(Side: Side::Top, Side::Bottom);
+    }
+
+    #[test]
+    fn all_lists_every_rayleigh_split() {
+        all_listed!(RayleighSplit: RayleighSplit::MassAndStiffness, RayleighSplit::Stiffness);
+    }
+
+    #[test]
+    fn all_lists_every_load_tag() {
+        all_listed!(
+            LoadTag: LoadTag::PointForce,
+            LoadTag::EdgeForce,
+            LoadTag::EdgeMoment,
+            LoadTag::Gravity,
+            LoadTag::Voltage,
+        );
+    }
+
+    #[test]
+    fn all_lists_every_joint_tag() {
+        all_listed!(JointTag: JointTag::Hinge, JointTag::Rigid, JointTag::Spherical);
+    }
+
+    #[test]
+    fn all_lists_every_damping_tag() {
+        all_listed!(DampingTag: DampingTag::Rayleigh, DampingTag::Modal, DampingTag::None);
+    }
+
+    #[test]
+    fn all_lists_every_time_tag() {
+        all_listed!(TimeTag: TimeTag::Constant, TimeTag::Step, TimeTag::Sine, TimeTag::Table);
+    }
+
+    #[test]
+    fn all_lists_every_electrode_tag() {
+        all_listed!(ElectrodeTag: ElectrodeTag::Interdigitated, ElectrodeTag::ThroughThickness);
+    }
+
+    #[test]
+    fn all_lists_every_initial_tag() {
+        all_listed!(InitialTag: InitialTag::Rest, InitialTag::Release, InitialTag::Mode);
+    }
+
+    #[test]
+    fn the_exciter_reads_from_its_older_name_and_messages_list_the_new_one() {
+        assert_eq!(Role::from_word("disturbance"), Some(Role::Exciter));
+        assert_eq!(Role::words(), ["actuator", "sensor", "exciter"]);
     }
 
     #[test]

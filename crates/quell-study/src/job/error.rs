@@ -52,6 +52,11 @@ impl JobError {
         }
     }
 
+    /// [`error_message`] of this error: what the CLI prints and the Python layer raises.
+    pub fn message(&self) -> String {
+        error_message(self)
+    }
+
     /// The key of a rejected setting, if this is one.
     pub fn config_key(&self) -> Option<&str> {
         match self {
@@ -60,4 +65,19 @@ impl JobError {
             _ => None,
         }
     }
+}
+
+/// The error and its causes joined by ": ", leaving out a cause whose text the message already
+/// holds (`JobError::Setting` shows its source in its own text).
+pub fn error_message(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        let part = cause.to_string();
+        if !text.contains(&part) {
+            text = format!("{text}: {part}");
+        }
+        source = cause.source();
+    }
+    text
 }

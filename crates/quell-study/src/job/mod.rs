@@ -25,7 +25,7 @@ mod settings;
 mod shapes;
 
 pub use checks::{MODEL_AGREEMENT_TARGET_PERCENT, SETTLING_RATIO_TARGET, SINE_REDUCTION_TARGET_PERCENT};
-pub use error::JobError;
+pub use error::{JobError, error_message};
 pub use live::{StudyRig, study_rig};
 pub use plants::{DAMPED_MODES, MAX_DAMPING_RATE_PER_STEP};
 pub use progress::{Progress, ProgressFn, Stage};
@@ -328,7 +328,7 @@ fn patch_ratings(scenario: &Scenario) -> runs::PatchRatings {
     };
     runs::PatchRatings {
         actuator_v: window(Role::Actuator),
-        exciter_v: window(Role::Disturbance),
+        exciter_v: window(Role::Exciter),
     }
 }
 
@@ -361,11 +361,7 @@ fn rig_model_summary(model: &RigModel, settings: &Settings, laser_probe: &str) -
         damping_ratios: model.reduced.damping_ratios.clone(),
         settling_estimate_s: settings.settling_estimate_s,
         actuators: model.patches(Role::Actuator).map(str::to_owned).collect(),
-        exciter: model
-            .patches(Role::Disturbance)
-            .next()
-            .unwrap_or_default()
-            .to_owned(),
+        exciter: model.patches(Role::Exciter).next().unwrap_or_default().to_owned(),
         sensors: model.patches(Role::Sensor).map(str::to_owned).collect(),
         laser_probe: laser_probe.to_owned(),
     }

@@ -50,7 +50,7 @@ pub(crate) struct RigModel {
 }
 
 /// The bias voltage loads: `actuator_bias_v` on every actuator, `exciter_bias_v` on the
-/// disturbance patches (zero biases are left out).
+/// exciter patches (zero biases are left out).
 fn bias_loads(scenario: &Scenario, actuator_bias_v: f64, exciter_bias_v: f64) -> Vec<VoltageLoad> {
     scenario
         .patches
@@ -58,7 +58,7 @@ fn bias_loads(scenario: &Scenario, actuator_bias_v: f64, exciter_bias_v: f64) ->
         .filter_map(|p| {
             let volts = match p.role {
                 Role::Actuator => actuator_bias_v,
-                Role::Disturbance => exciter_bias_v,
+                Role::Exciter => exciter_bias_v,
                 Role::Sensor => return None,
             };
             (volts != 0.0).then(|| VoltageLoad {

@@ -322,8 +322,8 @@ pub struct PanelGrid {
 pub struct PatchOutline {
     /// Patch name.
     pub name: String,
-    /// `actuator`, `sensor` or `disturbance`.
-    pub role: &'static str,
+    /// What the patch is used for.
+    pub role: quell_fem::piezo::Role,
     /// Panel index.
     pub panel: usize,
     /// Active-area corners in panel coordinates \[m\].

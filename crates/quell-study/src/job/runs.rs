@@ -17,7 +17,7 @@ use quell_rig::rig::{ControllerSpec, Rig, RigConfig};
 pub(crate) struct PatchRatings {
     /// (lowest, highest) voltage every actuator patch is rated for.
     pub actuator_v: (f64, f64),
-    /// (lowest, highest) voltage the disturbance patch is rated for.
+    /// (lowest, highest) voltage the exciter patch is rated for.
     pub exciter_v: (f64, f64),
 }
 
@@ -92,8 +92,8 @@ pub(crate) fn summarise(
                 [lo.min(bias + v), hi.max(bias + v)]
             })
     };
-    let actuator = range(&record.control_v, a.bias_v);
-    let exciter = range(&record.exciter_v, e.bias_v);
+    let actuator = range(&record.actuator_deviation_v, a.bias_v);
+    let exciter = range(&record.exciter_deviation_v, e.bias_v);
     let inside = |r: [f64; 2], (lo, hi): (f64, f64)| r[0] >= lo && r[1] <= hi;
     let mirrored = [2.0 * a.bias_v - actuator[1], 2.0 * a.bias_v - actuator[0]];
     let reversed = rig.actuator_polarity.iter().any(|&p| p < 0.0);
@@ -104,7 +104,7 @@ pub(crate) fn summarise(
         settling_time_s: metrics.settling.as_ref().and_then(|s| s.time_s),
         residual_amplitude_m: 1e-3 * metrics.residual.envelope_mean_mm,
         residual_rms_amplitude_m: 1e-3 * metrics.residual.rms_sqrt2_mm,
-        peak_voltage_v: metrics.peak_control_v,
+        peak_voltage_v: metrics.peak_actuator_deviation_v,
         peak_power_w: metrics.peak_power_w,
         actuator_voltage_range_v: actuator,
         exciter_voltage_range_v: exciter,

@@ -91,10 +91,10 @@ pub(crate) fn check_patches(scenario: &Scenario, model: &RigModel) -> Result<(),
     let count = |role| model.patches(role).count();
     let reason = if count(Role::Actuator) == 0 {
         Some("the study needs at least one actuator patch".to_owned())
-    } else if count(Role::Disturbance) != 1 {
+    } else if count(Role::Exciter) != 1 {
         Some(format!(
-            "the study needs exactly one disturbance patch (the exciter), found {}",
-            count(Role::Disturbance)
+            "the study needs exactly one exciter patch (role = \"exciter\"), found {}",
+            count(Role::Exciter)
         ))
     } else {
         None
@@ -128,7 +128,7 @@ pub(crate) fn resolve(
             (index, index.map(|i| names[i].to_owned()))
         }
     };
-    let exciter_c = capacitance(model, Role::Disturbance, None)
+    let exciter_c = capacitance(model, Role::Exciter, None)
         .unwrap_or(ExciterConfig::default().amplifier.load_capacitance_f);
     let rig = RigConfig {
         laser: r.laser,

@@ -3,7 +3,7 @@
 
 use quell_fem::Model;
 use quell_fem::mesh::NODE_DOF;
-use quell_fem::piezo::{Patch, Role};
+use quell_fem::piezo::Patch;
 
 use super::result::{ModeShape, PanelGrid, PatchOutline};
 use crate::analysis::ModeSummary;
@@ -58,11 +58,7 @@ pub(crate) fn outlines(patches: &[Patch]) -> Vec<PatchOutline> {
         .iter()
         .map(|p| PatchOutline {
             name: p.name.clone(),
-            role: match p.role {
-                Role::Actuator => "actuator",
-                Role::Sensor => "sensor",
-                Role::Disturbance => "disturbance",
-            },
+            role: p.role,
             panel: p.panel,
             polygon_m: p.polygon_m.clone(),
         })

@@ -1,6 +1,7 @@
 //! The CSV files of a study: one time series per test and controller (`free_tuned_pid.csv`:
 //! time, true and measured laser displacement, feedback, each MFC sensor's voltage, controller
-//! output, actuator and exciter voltages, power) and per test the FFT amplitude and the Welch
+//! command, the first actuator's and the exciter's deviations from their bias (columns
+//! `control_v`, `exciter_v`, the names of files written before), power) and per test the FFT amplitude and the Welch
 //! PSD of every controller on a shared frequency grid (`free_fft.csv`, `free_psd.csv`; one
 //! file per run if the grids differ).
 
@@ -56,8 +57,8 @@ fn time_series(out: &OutputFolder, name: &str, run: &Run, sensors: &[String]) ->
     columns.extend(rec.sensor_v.iter().map(Vec::as_slice));
     columns.extend([
         rec.command_v.as_slice(),
-        &rec.control_v,
-        &rec.exciter_v,
+        &rec.actuator_deviation_v,
+        &rec.exciter_deviation_v,
         &rec.power_w,
     ]);
     let header: Vec<&str> = header.iter().map(String::as_str).collect();

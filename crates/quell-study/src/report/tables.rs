@@ -188,7 +188,7 @@ fn metric_rows(m: &TestMetrics) -> [(String, f64, &'static str); 5] {
         ),
         ("residual envelope".to_owned(), m.residual.envelope_mean_mm, "mm"),
         ("residual √2·RMS".to_owned(), m.residual.rms_sqrt2_mm, "mm"),
-        ("peak voltage".to_owned(), m.peak_control_v, "V"),
+        ("peak voltage".to_owned(), m.peak_actuator_deviation_v, "V"),
         ("first-mode peak".to_owned(), m.first_mode.amplitude_mm, "mm"),
     ]
 }

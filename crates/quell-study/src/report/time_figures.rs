@@ -117,7 +117,7 @@ fn control(label: &str, what: &str, runs: &[(usize, &Run)]) -> Option<Fig> {
             Series::new(
                 controller_title(&run.controller),
                 run.record.time_s.clone(),
-                run.record.control_v.clone(),
+                run.record.actuator_deviation_v.clone(),
             )
             .with_style(style(k)),
         );

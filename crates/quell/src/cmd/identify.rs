@@ -12,8 +12,9 @@ use anyhow::anyhow;
 use quell_ident::record::{ChannelSelector, Format, parse_record};
 use quell_ident::{
     DampedMode, ErrorKind, FreeDecay, FreeDecayConfig, IdentError, PencilConfig, Polarity, SecondOrder,
-    TwoPoint, identify_free_decay, identify_modes, two_point_decrement,
+    identify_free_decay, identify_modes, two_point_decrement,
 };
+use quell_study::documents;
 use serde_json::{Value, json};
 
 use crate::exit::{Failure, Outcome};
@@ -90,9 +91,9 @@ fn run_two_point(points: &str, sample_time: Option<f64>, as_json: bool) -> Outco
         .map_err(|e| failure(e, format!("two-point decrement of {points}")))?;
     let h = r.second_order();
     if as_json {
-        let mut doc = two_point_json(&r);
+        let mut doc = documents::two_point(&r);
         doc["method"] = json!("two_point");
-        doc["transfer_function"] = tf_json(&h);
+        doc["transfer_function"] = documents::second_order(&h);
         doc["peaks_used"] = json!(2);
         doc["inputs"] = json!({ "n1": n1, "y1": y1, "n2": n2, "y2": y2, "k": k, "sample_time_s": tc });
         print_json(&doc)
@@ -164,7 +165,7 @@ fn run_file(path: &Path, args: &Args) -> Outcome {
     let mut warnings = record.warnings.clone();
     warnings.extend(decay.warnings.iter().cloned());
     if args.json {
-        let mut doc = decay_json(&decay);
+        let mut doc = documents::free_decay(&decay);
         doc["file"] = json!(shown);
         doc["channel"] = json!(channel.name);
         doc["sample_rate_hz"] = json!(sample_rate_hz);
@@ -194,45 +195,9 @@ fn print_json(doc: &Value) -> Outcome {
     Ok(())
 }
 
-/// H(s) of Eq. (67) as its coefficient vectors.
-fn tf_json(h: &SecondOrder) -> Value {
-    json!({ "num": h.numerator(), "den": h.denominator() })
-}
-
 fn tf_text(h: &SecondOrder) -> String {
     let (num, den) = (h.numerator(), h.denominator());
     format!("H(s) = {:.6} / (s^2 + {:.6} s + {:.6})", num[0], den[1], den[2])
-}
-
-fn two_point_json(r: &TwoPoint) -> Value {
-    json!({
-        "damping_ratio": r.damping_ratio,
-        "period_s": r.period_s,
-        "frequency_hz": r.frequency_hz,
-        "natural_frequency_rad_s": r.natural_frequency_rad_s,
-    })
-}
-
-fn decay_json(d: &FreeDecay) -> Value {
-    let peaks: Vec<Value> = d
-        .peaks
-        .iter()
-        .map(|p| json!({ "time_s": p.time_s, "amplitude": p.amplitude, "std_error": p.std_error, "cycle": p.cycle, "crest": p.crest }))
-        .collect();
-    json!({
-        "method": "free_decay",
-        "damping_ratio": d.damping_ratio,
-        "damping_ratio_std_error": d.damping_ratio_std_error,
-        "period_s": d.period_s,
-        "frequency_hz": d.frequency_hz,
-        "spectral_frequency_hz": d.spectral_frequency_hz,
-        "natural_frequency_rad_s": d.natural_frequency_rad_s,
-        "decay_rate_per_s": d.decay_rate_per_s,
-        "transfer_function": tf_json(&d.second_order()),
-        "peaks_used": d.peaks.len(),
-        "two_point": two_point_json(&d.two_point),
-        "peaks": peaks,
-    })
 }
 
 fn mode_json(m: &DampedMode) -> Value {

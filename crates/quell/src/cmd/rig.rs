@@ -174,7 +174,7 @@ fn report_json(r: &DeviceReport) -> serde_json::Value {
         "round_trip": r.round_trip,
         "exited_early": r.exited_early,
         "settling_time_s": metrics.and_then(|m| m.settling.as_ref()).and_then(|s| s.time_s),
-        "peak_control_v": metrics.map(|m| m.peak_control_v),
+        "peak_control_v": metrics.map(|m| m.peak_actuator_deviation_v),
     })
 }
 
@@ -204,7 +204,7 @@ fn print_report(r: &DeviceReport) {
         println!(
             "free test: settling {}, peak control voltage {:.2} V",
             settling.map_or("not settled".to_owned(), |t| format!("{t:.3} s")),
-            m.peak_control_v
+            m.peak_actuator_deviation_v
         );
     }
     if r.exited_early {

@@ -176,27 +176,12 @@ pub(crate) fn in_pool<T: Send>(threads: Option<usize>, job: impl FnOnce() -> T +
 
 /// The job's input errors (settings naming their key, missing patches) exit 2, the numerics 3.
 pub(crate) fn job_failure(e: JobError) -> Failure {
-    let message = anyhow!(message(&e));
+    let message = anyhow!(e.message());
     if e.is_input() {
         Failure::input(message)
     } else {
         Failure::numerical(message)
     }
-}
-
-/// The error and its causes joined by ": ", leaving out a cause whose text the message
-/// already holds (`JobError::Setting` shows its source in its own text).
-fn message(e: &(dyn std::error::Error + 'static)) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        let part = cause.to_string();
-        if !text.contains(&part) {
-            text = format!("{text}: {part}");
-        }
-        source = cause.source();
-    }
-    text
 }
 
 /// Writing the folder fails on the file system (the user's path: 2) or on figure data (3).

@@ -13,9 +13,9 @@
 
 use anyhow::anyhow;
 use quell_control::lti::TransferFunction;
-use quell_control::tune::{PidStructure, PidTuneConfig, PidTuning, tune_pid};
+use quell_control::tune::{PidTuneConfig, PidTuning, tune_pid};
 use quell_control::{ControlError, ErrorKind};
-use serde_json::{Value, json};
+use quell_study::documents;
 
 use crate::exit::{Failure, Outcome};
 
@@ -55,7 +55,8 @@ pub fn run(args: Args) -> Outcome {
     let config = config(&args)?;
     let tuning = tune_pid(&plant, &config).map_err(|e| failure(e, "tuning"))?;
     if args.json {
-        let text = serde_json::to_string_pretty(&document(&tuning)).map_err(Failure::numerical)?;
+        let text =
+            serde_json::to_string_pretty(&documents::pid_tuning(&tuning)).map_err(Failure::numerical)?;
         println!("{text}");
     } else {
         print_text(&tuning);
@@ -144,50 +145,6 @@ fn config(args: &Args) -> Result<PidTuneConfig, Failure> {
     })
 }
 
-fn structure_name(s: PidStructure) -> &'static str {
-    match s {
-        PidStructure::Pid => "pid",
-        PidStructure::Pi => "pi",
-    }
-}
-
-fn document(t: &PidTuning) -> Value {
-    let gm = t.margins.gain_margin();
-    let phase_crossovers: Vec<Value> = t
-        .margins
-        .phase_crossovers
-        .iter()
-        .map(|c| json!({ "frequency_rad_s": c.frequency_rad_s, "gain_margin_db": 20.0 * c.margin.log10() }))
-        .collect();
-    let poles: Vec<Value> = t
-        .closed_loop_poles
-        .iter()
-        .map(|p| json!({ "re": p.re, "im": p.im }))
-        .collect();
-    json!({
-        "form": "C(s) = P + I/s + D*N*s/(s + N)",
-        "kp": t.gains.kp,
-        "ki": t.gains.ki,
-        "kd": t.gains.kd,
-        "n": t.n_rad_s,
-        "structure": structure_name(t.structure),
-        "phase_margin_deg": t.margins.phase_margin_deg(),
-        "gain_margin_db": t.margins.gain_margin_db(),
-        "crossover_rad_s": t.crossover_rad_s,
-        "phase_crossover_rad_s": gm.map(|c| c.frequency_rad_s),
-        "phase_crossovers": phase_crossovers,
-        "closed_loop_poles": poles,
-        "step": {
-            "rise_time_s": t.step.rise_time_s,
-            "overshoot_pct": t.step.overshoot_pct,
-            "settling_time_s": t.step.settling_time_s,
-            "peak": t.step.peak,
-            "peak_time_s": t.step.peak_time_s,
-        },
-        "search_range_rad_s": [t.search_range_rad_s.0, t.search_range_rad_s.1],
-    })
-}
-
 fn optional(value: Option<f64>, unit: &str) -> String {
     value.map_or_else(|| "—".to_string(), |v| format!("{v:.4} {unit}"))
 }
@@ -195,7 +152,7 @@ fn optional(value: Option<f64>, unit: &str) -> String {
 fn print_text(t: &PidTuning) {
     println!(
         "PID (Simulink parallel form C(s) = P + I/s + D·N·s/(s + N)), {}",
-        structure_name(t.structure).to_uppercase()
+        documents::structure_name(t.structure).to_uppercase()
     );
     println!("  P = {:.6}", t.gains.kp);
     println!("  I = {:.6} 1/s", t.gains.ki);
