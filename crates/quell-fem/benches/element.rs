@@ -1,52 +1,17 @@
 //! Element kernels and global assembly of the single board (8 × 6).
 
+mod common;
+
+use common::{board_spec, deformed};
 use criterion::{Criterion, criterion_group, criterion_main};
 use quell_dynamics::{MatrixWeights, StaticSystem};
 use quell_fem::Model;
 use quell_fem::batch;
 use quell_fem::element::{self, ELEMENT_DOF, TangentScratch};
-use quell_fem::laminate::{Elasticity, Material};
-use quell_fem::spec::{Edge, ModelSpec, PanelSpec, SupportKind, SupportSpec};
 use std::hint::black_box;
 
 fn single_board() -> Model {
-    let spec = ModelSpec {
-        materials: vec![Material {
-            name: "panel".into(),
-            elasticity: Elasticity::Isotropic {
-                youngs_modulus_pa: 64.64e9,
-                poisson_ratio: 0.3,
-            },
-            density_kg_m3: 1865.0,
-        }],
-        panels: vec![PanelSpec {
-            name: "board".into(),
-            length_m: 0.66,
-            width_m: 0.48,
-            thickness_m: 0.00108,
-            material: 0,
-            elements: [8, 6],
-            origin_m: [0.0; 3],
-            x_axis: [1.0, 0.0, 0.0],
-            y_axis: [0.0, 1.0, 0.0],
-        }],
-        supports: vec![SupportSpec {
-            panel: 0,
-            edge: Edge::XMin,
-            kind: SupportKind::Clamped,
-        }],
-        ..Default::default()
-    };
-    Model::build(&spec).expect("valid model")
-}
-
-fn deformed(model: &Model) -> Vec<f64> {
-    model
-        .reference_coordinates()
-        .iter()
-        .enumerate()
-        .map(|(k, v)| v + 1e-3 * ((k as f64) * 0.37).sin())
-        .collect()
+    Model::build(&board_spec()).expect("valid model")
 }
 
 fn benches(c: &mut Criterion) {

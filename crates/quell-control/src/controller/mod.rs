@@ -4,12 +4,14 @@
 //! simulated in parallel.
 
 mod biquad;
+mod filter_law;
 mod output;
 mod pid;
 mod ppf;
 mod rolloff;
 mod velocity;
 
+pub use filter_law::{FilterConfig, FilterLaw};
 pub use output::{OutputLimits, OutputStage, Saturation};
 pub use pid::{AntiWindup, Derivative, IntegrationMethod, Pid, PidConfig, PidGains};
 pub use ppf::{Ppf, PpfConfig};
@@ -46,6 +48,20 @@ pub(crate) fn check_positive(name: &'static str, value: f64) -> crate::error::Re
             reason: "must be finite and > 0",
         })
     }
+}
+
+/// `Ok` if the frequency `w_rad_s` is finite, > 0 and below the Nyquist frequency π/T of the
+/// sample time `t_s` \[s\].
+pub(crate) fn check_below_nyquist(name: &'static str, w_rad_s: f64, t_s: f64) -> crate::error::Result<()> {
+    check_positive(name, w_rad_s)?;
+    if w_rad_s * t_s >= std::f64::consts::PI {
+        return Err(crate::error::ControlError::InvalidParameter {
+            name,
+            value: w_rad_s,
+            reason: "must be below the Nyquist frequency π/T",
+        });
+    }
+    Ok(())
 }
 
 pub(crate) fn check_finite(name: &'static str, value: f64) -> crate::error::Result<()> {

@@ -4,9 +4,10 @@
 //! continuous one exactly at ω_f; output saturation as for every controller.
 
 use super::biquad::{Biquad, prewarped_k};
-use super::output::{OutputLimits, OutputStage, Saturation};
-use super::{Controller, check_finite, check_positive};
-use crate::error::{ControlError, Result};
+use super::filter_law::{FilterConfig, FilterLaw};
+use super::output::OutputLimits;
+use super::{check_below_nyquist, check_finite, check_positive};
+use crate::error::Result;
 use crate::lti::TransferFunction;
 
 /// Plain configuration of a [`Ppf`].
@@ -38,24 +39,21 @@ impl PpfConfig {
         check_finite("PPF gain g", self.gain)?;
         check_positive("PPF damping ratio ζ_f", self.damping_ratio)?;
         check_positive("sample time [s]", self.sample_time_s)?;
-        check_positive("PPF frequency ω_f [rad/s]", self.frequency_rad_s)?;
-        if self.frequency_rad_s * self.sample_time_s >= std::f64::consts::PI {
-            return Err(ControlError::InvalidParameter {
-                name: "PPF frequency ω_f [rad/s]",
-                value: self.frequency_rad_s,
-                reason: "must be below the Nyquist frequency π/T",
-            });
-        }
-        Ok(())
+        check_below_nyquist("PPF frequency ω_f [rad/s]", self.frequency_rad_s, self.sample_time_s)
     }
 }
 
 /// Discrete positive-position-feedback controller.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Ppf {
-    config: PpfConfig,
-    filter: Biquad,
-    stage: OutputStage,
+pub type Ppf = FilterLaw<PpfConfig>;
+
+impl FilterConfig for PpfConfig {
+    const ORDER: usize = 2;
+    fn sample_time_s(&self) -> f64 {
+        self.sample_time_s
+    }
+    fn limits(&self) -> OutputLimits {
+        self.limits
+    }
 }
 
 impl Ppf {
@@ -69,40 +67,6 @@ impl Ppf {
             [1.0, 2.0 * config.damping_ratio * w, w * w],
             k,
         );
-        Ok(Self {
-            config: *config,
-            filter: Biquad::new(num, den),
-            stage: OutputStage::new(config.limits, None, config.sample_time_s)?,
-        })
-    }
-
-    /// The discrete filter (without the output stage).
-    pub fn discrete_tf(&self) -> Result<TransferFunction> {
-        let (num, den) = self.filter.coefficients();
-        TransferFunction::discrete(num.to_vec(), den.to_vec(), self.config.sample_time_s)
-    }
-}
-
-impl Controller for Ppf {
-    fn sample_time_s(&self) -> f64 {
-        self.config.sample_time_s
-    }
-
-    fn reset(&mut self) {
-        self.filter.reset();
-        self.stage.reset();
-    }
-
-    fn update(&mut self, setpoint: f64, measurement: f64) -> f64 {
-        let u = self.filter.step(measurement - setpoint);
-        self.stage.apply(u)
-    }
-
-    fn saturation(&self) -> Saturation {
-        self.stage.state()
-    }
-
-    fn last_output(&self) -> f64 {
-        self.stage.last()
+        Self::with_filter(config, Biquad::new(num, den))
     }
 }

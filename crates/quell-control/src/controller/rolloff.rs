@@ -10,8 +10,8 @@
 //! see the controller's actual output.
 
 use super::biquad::{Biquad, prewarped_k};
-use super::check_positive;
-use crate::error::{ControlError, Result};
+use super::{check_below_nyquist, check_positive};
+use crate::error::Result;
 use crate::lti::{Domain, TransferFunction};
 
 /// A second-order low-pass roll-off (see the module documentation).
@@ -28,14 +28,7 @@ impl Rolloff {
     pub fn validate(&self, sample_time_s: f64) -> Result<()> {
         check_positive("roll-off frequency [rad/s]", self.frequency_rad_s)?;
         check_positive("roll-off damping ratio", self.damping_ratio)?;
-        if self.frequency_rad_s * sample_time_s >= std::f64::consts::PI {
-            return Err(ControlError::InvalidParameter {
-                name: "roll-off frequency [rad/s]",
-                value: self.frequency_rad_s,
-                reason: "must lie below the Nyquist frequency π/T",
-            });
-        }
-        Ok(())
+        check_below_nyquist("roll-off frequency [rad/s]", self.frequency_rad_s, sample_time_s)
     }
 
     /// The continuous R(s).

@@ -209,6 +209,21 @@ pub(crate) fn build_chart<'a, DB: DrawingBackend>(
         .build_cartesian_2d(TickAxis::new(&l.x), TickAxis::new(&l.y))?)
 }
 
+/// What every renderer draws first: the white background and the title, then the chart of the
+/// layout `l` with its mesh (grid lines if `grid`, x then y), ticks and axis labels.
+pub(crate) fn open_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    l: &AxesLayout,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    grid: (bool, bool),
+) -> Result<Chart<'a, DB>, DrawError> {
+    draw_background_and_title(root, title)?;
+    let mut chart = build_chart(root, l)?;
+    draw_mesh(&mut chart, l, x_label, y_label, grid)?;
+    Ok(chart)
+}
+
 /// Grid (if `grid`), axes, ticks with their labels, and the axis labels.
 pub(crate) fn draw_mesh<DB: DrawingBackend>(
     chart: &mut Chart<DB>,

@@ -20,12 +20,9 @@ pub(super) fn draw<DB: DrawingBackend>(
 ) -> Result<(), DrawError> {
     let n = fig.categories.len();
     let categories = fig.categories.clone();
-    let x_axis = move |_: usize| Axis {
-        lo: -0.5,
-        hi: n as f64 - 0.5,
-        ticks: (0..n).map(|i| i as f64).collect(),
-        minor: Vec::new(),
-        labels: categories.clone(),
+    let x_axis = move |_: usize| {
+        let ticks = (0..n).map(|i| i as f64).collect();
+        Axis::labelled(-0.5, n as f64 - 0.5, ticks, categories.clone())
     };
     let (y0, y1) = value_range(fig);
     let y_axis = move |target: usize| ticks::linear(y0, y1, target);
@@ -38,9 +35,8 @@ pub(super) fn draw<DB: DrawingBackend>(
         y: &y_axis,
         reserve_right: 0,
     })?;
-    axes::draw_background_and_title(root, &fig.title)?;
-    let mut chart = axes::build_chart(root, &l)?;
-    axes::draw_mesh(&mut chart, &l, &fig.x_label, &fig.y_label, (false, true))?;
+    let labels = (fig.x_label.as_str(), fig.y_label.as_str());
+    let mut chart = axes::open_chart(root, &l, &fig.title, labels, (false, true))?;
     let bar_w = GROUP_WIDTH / fig.series.len() as f64;
     for (k, s) in fig.series.iter().enumerate() {
         let color = series_color(s.color, k);

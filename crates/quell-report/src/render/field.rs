@@ -193,9 +193,8 @@ pub(super) fn draw_map<DB: DrawingBackend>(
     extra: impl FnOnce(&mut Chart<DB>, &AxesLayout) -> Result<(), DrawError>,
 ) -> Result<(), DrawError> {
     let m = map_layout(spec)?;
-    axes::draw_background_and_title(root, &spec.title)?;
-    let mut chart = axes::build_chart(root, &m.axes)?;
-    axes::draw_mesh(&mut chart, &m.axes, spec.x_label, spec.y_label, (false, false))?;
+    let labels = (spec.x_label, spec.y_label);
+    let mut chart = axes::open_chart(root, &m.axes, &spec.title, labels, (false, false))?;
     draw_raster(&mut chart, &spec.extent, cols, rows, colors)?;
     extra(&mut chart, &m.axes)?;
     draw_overlays(&mut chart, spec.overlays)?;

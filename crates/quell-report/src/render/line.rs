@@ -35,9 +35,8 @@ pub(super) fn draw<DB: DrawingBackend>(
         y: &y_axis,
         reserve_right: 0,
     })?;
-    axes::draw_background_and_title(root, &fig.title)?;
-    let mut chart = axes::build_chart(root, &l)?;
-    axes::draw_mesh(&mut chart, &l, &fig.x_label, &fig.y_label, (true, true))?;
+    let labels = (fig.x_label.as_str(), fig.y_label.as_str());
+    let mut chart = axes::open_chart(root, &l, &fig.title, labels, (true, true))?;
     for (i, s) in fig.series.iter().enumerate() {
         draw_series(&mut chart, &l, fig, s, i)?;
     }

@@ -17,6 +17,17 @@ pub(crate) struct Axis {
 }
 
 impl Axis {
+    /// An axis over `[lo, hi]` with labelled `ticks` and no minor grid.
+    pub fn labelled(lo: f64, hi: f64, ticks: Vec<f64>, labels: Vec<String>) -> Self {
+        Self {
+            lo,
+            hi,
+            ticks,
+            minor: Vec::new(),
+            labels,
+        }
+    }
+
     /// The label of the tick nearest to `value` (plotters passes tick values back).
     pub fn label_at(&self, value: f64) -> String {
         let tol = 1e-9 * (self.hi - self.lo).abs();
@@ -67,13 +78,7 @@ pub(crate) fn linear(lo: f64, hi: f64, target: usize) -> Axis {
             minus_sign(&text)
         })
         .collect();
-    Axis {
-        lo,
-        hi,
-        ticks,
-        minor: Vec::new(),
-        labels,
-    }
+    Axis::labelled(lo, hi, ticks, labels)
 }
 
 /// A logarithmic axis over `[lo, hi]` given in log10 units, with about `target` labels.
@@ -155,13 +160,7 @@ fn narrow_logarithmic(lo: f64, hi: f64, target: usize) -> Axis {
         .filter(|(v, _)| **v > 0.0)
         .map(|(v, l)| (v.log10(), l))
         .unzip();
-    Axis {
-        lo,
-        hi,
-        ticks,
-        minor: Vec::new(),
-        labels,
-    }
+    Axis::labelled(lo, hi, ticks, labels)
 }
 
 /// `10` with a superscript exponent, e.g. `10¯⁵` (the embedded font has no U+207B

@@ -232,7 +232,7 @@ pub fn confirmation(c: &Confirmation) -> Table {
     t
 }
 
-/// What the rated window allows against the disturbance at f₁.
+/// What the rated window allows against the exciter's sine at f₁.
 pub fn authority(r: &StudyResult) -> Table {
     let a = &r.authority;
     let mut t = Table::new(
@@ -251,22 +251,14 @@ pub fn authority(r: &StudyResult) -> Table {
             num(*g, "m/V", 4),
         ]);
     }
-    t.rows.push(vec![
-        Cell::text("|laser / exciter voltage|"),
-        num(a.exciter_gain_m_per_v, "m/V", 4),
-    ]);
-    t.rows.push(vec![
-        Cell::text("actuator amplitude the window allows"),
-        num(a.actuator_amplitude_v, "V", 4),
-    ]);
-    t.rows.push(vec![
-        Cell::text("exciter amplitude of the sine test"),
-        num(a.exciter_amplitude_v, "V", 4),
-    ]);
-    t.rows.push(vec![
-        Cell::text("authority ratio Σ|Ga|·Va / (|Ge|·Ve)"),
-        num(a.ratio, "", 4),
-    ]);
+    for (name, v, unit) in [
+        ("|laser / exciter voltage|", a.exciter_gain_m_per_v, "m/V"),
+        ("actuator amplitude the window allows", a.actuator_amplitude_v, "V"),
+        ("exciter amplitude of the sine test", a.exciter_amplitude_v, "V"),
+        ("authority ratio Σ|Ga|·Va / (|Ge|·Ve)", a.ratio, ""),
+    ] {
+        t.rows.push(vec![Cell::text(name), num(v, unit, 4)]);
+    }
     t
 }
 
