@@ -2,9 +2,9 @@
 //! output stage: [`FilterLaw`], with the filter's config (PPF, velocity feedback) as its type
 //! parameter. The laws differ only in how the config designs the filter.
 
+use super::Controller;
 use super::biquad::Biquad;
 use super::output::{OutputLimits, OutputStage, Saturation};
-use super::Controller;
 use crate::error::Result;
 use crate::lti::TransferFunction;
 

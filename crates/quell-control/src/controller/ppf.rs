@@ -39,7 +39,11 @@ impl PpfConfig {
         check_finite("PPF gain g", self.gain)?;
         check_positive("PPF damping ratio ζ_f", self.damping_ratio)?;
         check_positive("sample time [s]", self.sample_time_s)?;
-        check_below_nyquist("PPF frequency ω_f [rad/s]", self.frequency_rad_s, self.sample_time_s)
+        check_below_nyquist(
+            "PPF frequency ω_f [rad/s]",
+            self.frequency_rad_s,
+            self.sample_time_s,
+        )
     }
 }
 

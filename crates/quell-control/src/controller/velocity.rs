@@ -31,7 +31,11 @@ impl VelocityFeedbackConfig {
     fn validate(&self) -> Result<()> {
         check_finite("velocity gain g", self.gain)?;
         check_positive("sample time [s]", self.sample_time_s)?;
-        check_below_nyquist("differentiator cut-off ω_c [rad/s]", self.cutoff_rad_s, self.sample_time_s)
+        check_below_nyquist(
+            "differentiator cut-off ω_c [rad/s]",
+            self.cutoff_rad_s,
+            self.sample_time_s,
+        )
     }
 }
 

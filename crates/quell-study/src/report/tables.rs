@@ -253,7 +253,11 @@ pub fn authority(r: &StudyResult) -> Table {
     }
     for (name, v, unit) in [
         ("|laser / exciter voltage|", a.exciter_gain_m_per_v, "m/V"),
-        ("actuator amplitude the window allows", a.actuator_amplitude_v, "V"),
+        (
+            "actuator amplitude the window allows",
+            a.actuator_amplitude_v,
+            "V",
+        ),
         ("exciter amplitude of the sine test", a.exciter_amplitude_v, "V"),
         ("authority ratio Σ|Ga|·Va / (|Ge|·Ve)", a.ratio, ""),
     ] {
