@@ -5,11 +5,11 @@ use std::path::Path;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use quell_control::lti::TransferFunction;
-use quell_control::tune::{PidTuneConfig, tune_pid};
+use quell_control::tune::tune_pid;
 use quell_ident::record::{ChannelSelector, Format, Record, parse_record};
 use quell_ident::{ErrorKind, FreeDecayConfig, IdentError, Polarity, identify_free_decay};
 use quell_study::documents;
+use quell_study::tune_inputs::{TuneInputNames, tune_inputs};
 use serde_json::{Value, json};
 
 use crate::convert::{array, json_to_py};
@@ -159,37 +159,13 @@ fn tuning(num: Vec<f64>, den: Vec<f64>, pm: f64, max_crossover: Option<f64>) -> 
             return Err(Failure::value(format!("{what}[{i}] = {}: not finite", c[i])));
         }
     }
-    if num.iter().all(|&c| c == 0.0) {
-        return Err(Failure::value("num: the numerator is identically zero"));
-    }
-    if den.first().is_none_or(|&c| c == 0.0) {
-        return Err(Failure::value(
-            "den: the leading coefficient is 0 (give coefficients highest power first)",
-        ));
-    }
-    if !(pm > 0.0 && pm <= 90.0) {
-        return Err(Failure::value(format!(
-            "phase_margin_deg = {pm}: must be in (0, 90] degrees"
-        )));
-    }
-    let range = match max_crossover {
-        None => None,
-        Some(w) if w.is_finite() && w > 0.0 => Some((w * 1e-4, w)),
-        Some(w) => {
-            return Err(Failure::value(format!(
-                "max_crossover_rad_s = {w}: must be finite and > 0"
-            )));
-        }
+    let names = TuneInputNames {
+        num: "num",
+        den: "den",
+        phase_margin: "phase_margin_deg",
+        max_crossover: "max_crossover_rad_s",
     };
-    let plant = TransferFunction::continuous(num, den).map_err(Failure::value)?;
-    plant
-        .require_proper()
-        .map_err(|e| Failure::value(format!("{e}; the plant must be proper")))?;
-    let config = PidTuneConfig {
-        phase_margin_deg: pm,
-        crossover_range_rad_s: range,
-        ..PidTuneConfig::default()
-    };
+    let (plant, config) = tune_inputs(num, den, pm, max_crossover, &names).map_err(Failure::value)?;
     let t = tune_pid(&plant, &config).map_err(|e| match e.kind() {
         quell_control::ErrorKind::Input => Failure::value(format!("tuning failed: {e}")),
         _ => Failure::numerical(format!("tuning failed: {e}")),

@@ -16,3 +16,4 @@ pub mod reduced;
 pub mod report;
 pub mod simulate;
 pub mod sweep;
+pub mod tune_inputs;

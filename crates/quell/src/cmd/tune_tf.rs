@@ -16,6 +16,7 @@ use quell_control::lti::TransferFunction;
 use quell_control::tune::{PidTuneConfig, PidTuning, tune_pid};
 use quell_control::{ControlError, ErrorKind};
 use quell_study::documents;
+use quell_study::tune_inputs::{TuneInputNames, tune_inputs};
 
 use crate::exit::{Failure, Outcome};
 
@@ -51,8 +52,7 @@ pub struct Args {
 
 /// Tunes and prints; invalid arguments exit 2, an unreachable target exits 3.
 pub fn run(args: Args) -> Outcome {
-    let plant = plant(&args)?;
-    let config = config(&args)?;
+    let (plant, config) = plant_and_config(&args)?;
     let tuning = tune_pid(&plant, &config).map_err(|e| failure(e, "tuning"))?;
     if args.json {
         let text =
@@ -95,54 +95,20 @@ fn coefficients(flag: &str, text: &str) -> Result<Vec<f64>, Failure> {
     Ok(out)
 }
 
-fn plant(args: &Args) -> Result<TransferFunction, Failure> {
+/// The plant and the tuner's config from the arguments (the rules of
+/// [`quell_study::tune_inputs`], worded with the flags and the text typed).
+fn plant_and_config(args: &Args) -> Result<(TransferFunction, PidTuneConfig), Failure> {
     let num = coefficients("--num", &args.num)?;
     let den = coefficients("--den", &args.den)?;
-    if num.iter().all(|&c| c == 0.0) {
-        return Err(Failure::input(anyhow!(
-            "--num {:?}: the numerator is identically zero",
-            args.num
-        )));
-    }
-    if den[0] == 0.0 {
-        return Err(Failure::input(anyhow!(
-            "--den {:?}: the leading coefficient is 0 (give coefficients highest power first)",
-            args.den
-        )));
-    }
-    let plant =
-        TransferFunction::continuous(num, den).map_err(|e| failure(e, "building the transfer function"))?;
-    plant.require_proper().map_err(|e| {
-        Failure::input(anyhow!(
-            "--num {:?} / --den {:?}: {e}; the plant must be proper",
-            args.num,
-            args.den
-        ))
-    })?;
-    Ok(plant)
-}
-
-fn config(args: &Args) -> Result<PidTuneConfig, Failure> {
-    let pm = args.phase_margin;
-    if !(pm > 0.0 && pm <= 90.0) {
-        return Err(Failure::input(anyhow!(
-            "--phase-margin {pm}: must be in (0, 90] degrees"
-        )));
-    }
-    let crossover_range_rad_s = match args.max_crossover {
-        None => None,
-        Some(w) if w.is_finite() && w > 0.0 => Some((w * 1e-4, w)),
-        Some(w) => {
-            return Err(Failure::input(anyhow!(
-                "--max-crossover {w}: must be finite and > 0 rad/s"
-            )));
-        }
+    let (num_name, den_name) = (format!("--num {:?}", args.num), format!("--den {:?}", args.den));
+    let names = TuneInputNames {
+        num: &num_name,
+        den: &den_name,
+        phase_margin: "--phase-margin",
+        max_crossover: "--max-crossover",
     };
-    Ok(PidTuneConfig {
-        phase_margin_deg: pm,
-        crossover_range_rad_s,
-        ..PidTuneConfig::default()
-    })
+    tune_inputs(num, den, args.phase_margin, args.max_crossover, &names)
+        .map_err(|e| Failure::input(anyhow!(e)))
 }
 
 fn optional(value: Option<f64>, unit: &str) -> String {
