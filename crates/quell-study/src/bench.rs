@@ -559,33 +559,34 @@ fn iteration_rows(model: &Model, runs: usize, keys: IterationKeys) -> Result<Vec
         }
         Ok(())
     })?;
-    let spread = Spread {
-        min: values as f64 * 8.0 / 1_048_576.0,
-        max: values as f64 * 8.0 / 1_048_576.0,
-        runs: 1,
+    let per_repetition_ms = |key, runs: &[f64], what| {
+        let (value, spread) = summarize(runs, 1e3 / reps as f64);
+        Timing {
+            key,
+            value,
+            unit: "ms",
+            what,
+            spread: Some(spread),
+        }
     };
     Ok(vec![
         Timing {
             key: keys.factor,
-            value: spread.min,
+            value: values as f64 * 8.0 / 1_048_576.0,
             unit: "MiB",
             what: "stored values of the Cholesky factor of the iteration matrix's block A",
             spread: None,
         },
-        Timing {
-            key: keys.solve,
-            value: summarize(&solves, 1e3 / reps as f64).0,
-            unit: "ms",
-            what: "one Cholesky solve with that factor (one right-hand side)",
-            spread: Some(summarize(&solves, 1e3 / reps as f64).1),
-        },
-        Timing {
-            key: keys.residual,
-            value: summarize(&residuals, 1e3 / reps as f64).0,
-            unit: "ms",
-            what: "one force residual (elastic, Kelvin–Voigt, patches, joints)",
-            spread: Some(summarize(&residuals, 1e3 / reps as f64).1),
-        },
+        per_repetition_ms(
+            keys.solve,
+            &solves,
+            "one Cholesky solve with that factor (one right-hand side)",
+        ),
+        per_repetition_ms(
+            keys.residual,
+            &residuals,
+            "one force residual (elastic, Kelvin–Voigt, patches, joints)",
+        ),
     ])
 }
 

@@ -9,6 +9,7 @@
 pub mod metrics;
 mod record;
 mod test;
+pub(crate) use test::exciter_drive;
 
 pub use metrics::{
     Comparison, FirstModePeak, MetricsConfig, ResidualMetric, SETTLING_DEFINITION, SettlingMetric, Spectra,

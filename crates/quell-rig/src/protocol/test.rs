@@ -173,34 +173,9 @@ pub fn run_test<P: Plant>(
             }
             run_samples(rig, &mut record, n - release, |_| 0.0, controller)?;
         }
-        TestKind::Sine {
-            drive_v,
-            frequency_hz,
-            ..
-        } => {
-            run_samples(
-                rig,
-                &mut record,
-                n,
-                |k| free_drive(drive_v, frequency_hz, fs, k),
-                controller,
-            )?;
-        }
-        TestKind::Noise {
-            rms_v,
-            band_hz: (low_hz, high_hz),
-            seed,
-            ..
-        } => {
-            let noise = band_limited_noise(&NoiseSpec {
-                rms: rms_v,
-                low_hz,
-                high_hz,
-                sample_rate_hz: fs,
-                samples: n,
-                seed,
-            })?;
-            run_samples(rig, &mut record, n, |k| noise[k], controller)?;
+        TestKind::Sine { .. } | TestKind::Noise { .. } => {
+            let drive = exciter_drive(test, fs, n)?.unwrap_or_default();
+            run_samples(rig, &mut record, n, |k| drive[k], controller)?;
         }
     }
     Ok(record)
@@ -296,6 +271,34 @@ fn prepare<P: Plant>(
 fn track(controller: &mut dyn Controller, measurement_mm: &[f64]) {
     for &y in measurement_mm {
         controller.update(0.0, y);
+    }
+}
+
+/// The exciter's drive of a sine or noise `test` over its first `n` samples at `fs` [Hz]
+/// [V at the DAQ]; `None` for the free test (its drive ends at the release).
+pub(crate) fn exciter_drive(test: &TestKind, fs: f64, n: usize) -> Result<Option<Vec<f64>>, RigError> {
+    match *test {
+        TestKind::Free { .. } => Ok(None),
+        TestKind::Sine {
+            drive_v,
+            frequency_hz,
+            ..
+        } => Ok(Some(
+            (0..n).map(|k| free_drive(drive_v, frequency_hz, fs, k)).collect(),
+        )),
+        TestKind::Noise {
+            rms_v,
+            band_hz: (low_hz, high_hz),
+            seed,
+            ..
+        } => Ok(Some(band_limited_noise(&NoiseSpec {
+            rms: rms_v,
+            low_hz,
+            high_hz,
+            sample_rate_hz: fs,
+            samples: n,
+            seed,
+        })?)),
     }
 }
 

@@ -15,10 +15,10 @@
 //! weakly damped candidates and exact for those that settle within the first half.
 
 use quell_control::controller::Controller;
-use quell_signal::{NoiseSpec, band_limited_noise, peak_envelope, residual_amplitude};
+use quell_signal::{peak_envelope, residual_amplitude};
 
 use crate::plant::{ConfigError, Plant};
-use crate::protocol::TestKind;
+use crate::protocol::{TestKind, exciter_drive};
 use crate::rig::{Rig, RigError};
 
 /// A continuous test held at its engagement.
@@ -98,34 +98,15 @@ impl<P: Plant + Clone> Continued<P> {
     }
 }
 
-/// The exciter drive of a sine or noise test over its `n` samples [V at the DAQ].
+/// The exciter drive of a sine or noise test over its `n` samples [V at the DAQ] (the
+/// protocol's own).
 fn drive(test: &TestKind, fs: f64, n: usize) -> Result<Vec<f64>, RigError> {
-    match *test {
-        TestKind::Sine {
-            drive_v,
-            frequency_hz,
-            ..
-        } => Ok((0..n)
-            .map(|k| drive_v * (std::f64::consts::TAU * frequency_hz * k as f64 / fs).sin())
-            .collect()),
-        TestKind::Noise {
-            rms_v,
-            band_hz: (low_hz, high_hz),
-            seed,
-            ..
-        } => Ok(band_limited_noise(&NoiseSpec {
-            rms: rms_v,
-            low_hz,
-            high_hz,
-            sample_rate_hz: fs,
-            samples: n,
-            seed,
-        })?),
-        TestKind::Free { .. } => Err(ConfigError::new(
+    exciter_drive(test, fs, n)?.ok_or_else(|| {
+        ConfigError::new(
             "test.kind",
             "free",
             "the tuner's window needs a sine or noise test",
         )
-        .into()),
-    }
+        .into()
+    })
 }
